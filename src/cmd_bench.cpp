@@ -1,7 +1,9 @@
-// `icedem bench [CASE.toml] [--steps N] [--warmup N] [--threads N] [--json]` (DESIGN §6):
-// performance figures of the full time step on a case (default: the paper's
-// assets/cases/snow_dragon.toml). The ship starts with its stem at the ice edge so the
-// hull coupling is exercised from the first step.
+// `icedem bench [CASE.toml | --from DIR] [--steps N] [--warmup N] [--threads N] [--json]`
+// (DESIGN §6): performance figures of the full time step. From a case (default: the paper's
+// assets/cases/snow_dragon.toml) the ship starts with its stem at the ice edge so the hull
+// coupling is exercised from the first step; `--from DIR` starts instead from the state in
+// DIR/checkpoint.h5 (e.g. a run stopped with Ctrl-C in its steady phase: ship in the ice,
+// broken channel behind it), which is the representative state. DIR is not modified.
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 
@@ -12,8 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "case_schema.hpp"
+#include "checkpoint.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "errors.hpp"
 #include "json_io.hpp"
 #include "simulation.hpp"
 #include "version.hpp"
@@ -26,6 +30,7 @@ struct BenchArgs {
   long steps = 200;
   long warmup = 20;
   std::vector<std::string> overrides;
+  std::string from_dir;
 };
 
 double peakMemoryMiB() {
@@ -45,17 +50,36 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
   cmd->add_option("--steps", args->steps, "Timed steps")->check(numberAbove(0.0, false));
   cmd->add_option("--warmup", args->warmup, "Untimed steps first")->check(numberAbove(0.0, true));
   cmd->add_option("--set", args->overrides, "Override a case key")->take_all();
+  cmd->add_option("--from", args->from_dir,
+                  "Start from the run state in DIR/checkpoint.h5 instead of a case");
   cmd->callback([args, &globals] {
-    std::filesystem::path file = args->case_file;
-    if (file.empty())
-      file = std::filesystem::path(ICEDEM_SOURCE_DIR) / "assets/cases/snow_dragon.toml";
-    std::vector<std::string> overrides = {"ship.start_gap=0", "output.snapshot_interval=1e9"};
-    overrides.insert(overrides.end(), args->overrides.begin(), args->overrides.end());
-    const CaseConfig config = loadCase(file, overrides);
-
     const auto dir =
         std::filesystem::temp_directory_path() / ("icedem-bench-" + std::to_string(::getpid()));
+    std::filesystem::path file = args->case_file;
+    CaseConfig config;
     RunOptions options;
+    if (!args->from_dir.empty()) {
+      if (!file.empty() || !args->overrides.empty()) {
+        throw InputError(
+            "bench --from DIR takes the case from DIR/checkpoint.h5: give no CASE "
+            "or --set with it");
+      }
+      auto checkpoint = std::make_shared<Checkpoint>(readCheckpoint(args->from_dir));
+      config = loadCaseFromString(checkpoint->case_toml,
+                                  std::filesystem::path(args->from_dir) / "case.toml", {});
+      // Resume into a scratch copy so that DIR's results stay untouched.
+      std::filesystem::create_directories(dir);
+      std::filesystem::copy_file(std::filesystem::path(args->from_dir) / "results.h5",
+                                 dir / "results.h5");
+      options.resume = std::move(checkpoint);
+      file = checkpointPath(args->from_dir);
+    } else {
+      if (file.empty())
+        file = std::filesystem::path(ICEDEM_SOURCE_DIR) / "assets/cases/snow_dragon.toml";
+      std::vector<std::string> overrides = {"ship.start_gap=0", "output.snapshot_interval=1e9"};
+      overrides.insert(overrides.end(), args->overrides.begin(), args->overrides.end());
+      config = loadCase(file, overrides);
+    }
     options.output_dir = dir;
     options.threads = globals.threads;
     options.show_progress = false;
@@ -71,6 +95,9 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       const double n = sim.particleCount();
       const double awake = sim.awakeParticleCount();
       out["case"] = file.string();
+      out["start"] = args->from_dir.empty() ? "stem at the ice edge" : "checkpoint";
+      out["simulated_time"] = sim.time();
+      out["travel"] = sim.travel();
       out["particles"] = sim.particleCount();
       out["awake_particles"] = sim.awakeParticleCount();
       out["steps"] = args->steps;

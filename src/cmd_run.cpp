@@ -1,4 +1,6 @@
-// `icedem run CASE.toml [-o DIR] [--set KEY=VALUE]... [--threads N]` (DESIGN §6).
+// `icedem run CASE.toml [-o DIR] [--set KEY=VALUE]... [--threads N]` and
+// `icedem run --resume DIR [--threads N]` (DESIGN §6). SIGINT and SIGTERM (a scheduler's
+// pre-emption) stop the run after the current step with DIR/checkpoint.h5 written.
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -7,7 +9,9 @@
 #include <iostream>
 
 #include "case_schema.hpp"
+#include "checkpoint.hpp"
 #include "commands.hpp"
+#include "errors.hpp"
 #include "simulation.hpp"
 
 namespace icedem::app {
@@ -23,6 +27,7 @@ struct RunArgs {
   std::string case_file;
   std::string output_dir;
   std::vector<std::string> overrides;
+  std::string resume_dir;
 };
 
 }  // namespace
@@ -31,14 +36,34 @@ void registerRunCommand(CLI::App& app, GlobalOptions& globals) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd =
       app.add_subcommand("run", "Run one ship-in-level-ice simulation from a case file");
-  cmd->add_option("case", args->case_file, "Case file (TOML)")->required();
+  cmd->add_option("case", args->case_file, "Case file (TOML)");
+  cmd->add_option("--resume", args->resume_dir,
+                  "Continue the run in DIR from DIR/checkpoint.h5 (its case, its output)");
   cmd->add_option("-o,--output", args->output_dir, "Output directory (default runs/<case name>)");
   cmd->add_option("--set", args->overrides, "Override a case key: --set ice.thickness=0.8")
       ->take_all();
   cmd->callback([args, &globals] {
-    const CaseConfig config = loadCase(args->case_file, args->overrides);
     RunOptions options;
-    options.output_dir = args->output_dir;
+    CaseConfig config;
+    if (!args->resume_dir.empty()) {
+      if (!args->case_file.empty() || !args->overrides.empty() || !args->output_dir.empty()) {
+        throw InputError(
+            "--resume DIR continues the run with the case stored in DIR/checkpoint.h5: give no "
+            "CASE, --set or --output with it");
+      }
+      auto checkpoint = std::make_shared<Checkpoint>(readCheckpoint(args->resume_dir));
+      const std::filesystem::path origin =
+          std::filesystem::path(args->resume_dir) / (checkpoint->case_name + ".toml");
+      config = loadCaseFromString(checkpoint->case_toml, origin, {});
+      options.output_dir = args->resume_dir;
+      options.resume = std::move(checkpoint);
+    } else {
+      if (args->case_file.empty()) {
+        throw InputError("icedem run needs a case file (icedem run CASE.toml) or --resume DIR");
+      }
+      config = loadCase(args->case_file, args->overrides);
+      options.output_dir = args->output_dir;
+    }
     options.threads = globals.threads;
     options.show_progress = !globals.quiet && !globals.json;
     options.stop = &g_stop_requested;

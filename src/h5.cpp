@@ -233,6 +233,11 @@ void Dataset::appendRaw(Elem elem, const void* data, std::size_t count) {
   }
 }
 
+void Dataset::resize(std::size_t rows) {
+  const hsize_t dims[2] = {rows, std::max<std::size_t>(cols(), 1)};
+  if (H5Dset_extent(id_, dims) < 0) fail("cannot resize " + path_ + " (not extendible?)");
+}
+
 void Dataset::readRaw(Elem elem, void* data, std::size_t count) const {
   if (count == 0) return;
   if (H5Dread(id_, nativeType(elem), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
@@ -269,6 +274,12 @@ bool Group::contains(std::string_view name) const {
     start = slash + 1;
   }
   return true;
+}
+
+void Group::remove(std::string_view name) {
+  if (!contains(name)) return;
+  const std::string n(name);
+  if (H5Ldelete(id_, n.c_str(), H5P_DEFAULT) < 0) fail("cannot remove " + childPath(name));
 }
 
 std::vector<std::string> Group::members() const {

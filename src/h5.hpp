@@ -101,6 +101,9 @@ class Dataset : public Object {
   void append(std::span<const T> data) {
     appendRaw(elemOf<T>(), data.data(), data.size());
   }
+  /// Shrinks (or grows) an extendible dataset to `rows` rows (resume: drop rows written after
+  /// the checkpoint).
+  void resize(std::size_t rows);
   /// Whole dataset, flattened row-major, converted to T by HDF5.
   template <class T>
   std::vector<T> read() const {
@@ -123,6 +126,8 @@ class Group : public Object {
   Group openGroup(std::string_view name) const;
   /// True when `name` (a relative path, e.g. "loads/time") exists.
   bool contains(std::string_view name) const;
+  /// Unlinks member `name` (a group or dataset); no-op when absent.
+  void remove(std::string_view name);
   /// Names of the direct members, sorted.
   std::vector<std::string> members() const;
 

@@ -70,6 +70,73 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const CaseConfig& config)
   h5_.flush();
 }
 
+ResultsWriter::ResultsWriter(const fs::path& dir, const Cursor& cursor)
+    : dir_(dir), file_(dir / "results.h5") {
+  if (!fs::exists(file_)) {
+    throw std::runtime_error(fmt::format("cannot resume: {} does not exist", file_.string()));
+  }
+  h5_ = h5::File::openReadWrite(file_);
+  loads_ = h5_.openGroup("loads");
+  load_time_ds_ = loads_.openDataset("time");
+  load_distance_ds_ = loads_.openDataset("distance");
+  load_force_ds_ = loads_.openDataset("force");
+  load_moment_ds_ = loads_.openDataset("moment");
+  load_contacts_ds_ = loads_.openDataset("contacts");
+  snapshots_group_ = h5_.openGroup("snapshots");
+  bonds_ = h5_.openGroup("bonds");
+  intact_ = bonds_.openGroup("intact");
+  fracture_ = h5_.openGroup("fracture");
+  fr_time_ds_ = fracture_.openDataset("time");
+  fr_bond_ds_ = fracture_.openDataset("bond");
+  fr_mode_ds_ = fracture_.openDataset("mode");
+  fr_position_ds_ = fracture_.openDataset("position");
+
+  const auto shorter = [&](std::size_t have, std::size_t want, const char* what) {
+    if (have < want) {
+      throw std::runtime_error(fmt::format(
+          "cannot resume: {} holds {} {} but the checkpoint needs {} (the file was not flushed "
+          "at the checkpoint?)",
+          file_.string(), have, what, want));
+    }
+  };
+  for (h5::Dataset* d : {&load_time_ds_, &load_distance_ds_, &load_force_ds_, &load_moment_ds_,
+                         &load_contacts_ds_}) {
+    shorter(d->rows(), cursor.load_rows, "load rows");
+    d->resize(cursor.load_rows);
+  }
+  for (h5::Dataset* d : {&fr_time_ds_, &fr_bond_ds_, &fr_mode_ds_, &fr_position_ds_}) {
+    shorter(d->rows(), cursor.fracture_rows, "fracture rows");
+    d->resize(cursor.fracture_rows);
+  }
+  load_rows_written_ = cursor.load_rows;
+  fracture_rows_written_ = cursor.fracture_rows;
+
+  has_pairs_ = bonds_.contains("pairs");
+  if (has_pairs_) bond_count_ = bonds_.openDataset("pairs").rows();
+  for (const std::string& name : snapshots_group_.members()) {
+    const std::size_t index = std::stoul(name);
+    if (index >= cursor.snapshots) {
+      snapshots_group_.remove(name);
+      intact_.remove(name);
+    }
+  }
+  shorter(snapshots_group_.members().size(), cursor.snapshots, "snapshots");
+  for (std::size_t i = 0; i < cursor.snapshots; ++i) {
+    const std::string name = snapshotName(i);
+    const h5::Group g = snapshots_group_.openGroup(name);
+    snapshots_.push_back({g.doubleAttribute("time"), g.openDataset("radius").rows(),
+                          g.contains("floe"), intact_.contains(name)});
+  }
+
+  for (auto* v : {&load_time_, &load_distance_, &load_contacts_, &fracture_time_})
+    v->reserve(kBufferRows);
+  for (auto* v : {&load_force_, &load_moment_, &fracture_position_}) v->reserve(3 * kBufferRows);
+  fracture_bond_.reserve(kBufferRows);
+  fracture_mode_.reserve(kBufferRows);
+  h5_.flush();
+  writeXdmf();
+}
+
 ResultsWriter::~ResultsWriter() {
   try {
     flush();

@@ -42,6 +42,17 @@ class ResultsWriter {
   /// Creates `dir` (and parents) and dir/results.h5 (replacing an old one) with the root
   /// attributes. Throws std::runtime_error naming the path.
   ResultsWriter(const std::filesystem::path& dir, const CaseConfig& config);
+  /// Where a checkpoint left results.h5: rows and snapshots written up to it.
+  struct Cursor {
+    std::size_t load_rows = 0;
+    std::size_t fracture_rows = 0;
+    std::size_t snapshots = 0;
+  };
+  /// Resume: reopens dir/results.h5 read-write and cuts it back to `cursor` (rows, snapshots
+  /// and bond flags written after the checkpoint are dropped, so the resumed run writes them
+  /// again). Throws std::runtime_error naming the file when it is unreadable or shorter than
+  /// the cursor.
+  ResultsWriter(const std::filesystem::path& dir, const Cursor& cursor);
   /// Writes buffered rows and closes: the file is complete even when the run stopped early.
   ~ResultsWriter();
   ResultsWriter(const ResultsWriter&) = delete;
@@ -66,6 +77,7 @@ class ResultsWriter {
   std::size_t snapshotCount() const { return snapshots_.size(); }
   std::size_t loadRows() const { return load_rows_written_ + load_time_.size(); }
   std::size_t fractureRows() const { return fracture_rows_written_ + fracture_time_.size(); }
+  Cursor cursor() const { return {loadRows(), fractureRows(), snapshotCount()}; }
   /// The open file, for extra groups (e.g. /floes) written by other parts of the program.
   h5::File& h5() { return h5_; }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <span>
 
+#include "checkpoint.hpp"
 #include "errors.hpp"
 #include "hull_json.hpp"
 #include "icedem/coupling/hull_coupling.hpp"
@@ -22,6 +23,7 @@
 #include "results_writer.hpp"
 #include "run_summary.hpp"
 #include "steady.hpp"
+#include "version.hpp"
 
 namespace icedem::app {
 namespace {
@@ -115,6 +117,10 @@ struct Simulation::Impl {
 
   std::vector<ice::BondBreak> breaks;  ///< this step's breaks (capacity kept)
   std::size_t tensile = 0, shear = 0;
+  double next_load = 0.0;        ///< s, end of the open load interval
+  double next_checkpoint = 0.0;  ///< s; +inf without output.checkpoint_interval
+  double wall_before = 0.0;      ///< s, wall time of the run before the resume
+  bool resumed = false;
 
   // Output.
   std::unique_ptr<ResultsWriter> writer;
@@ -133,11 +139,6 @@ struct Simulation::Impl {
         dir(createOutputDir(c, o)),
         ice(c.ice) {
     omp_set_num_threads(threads);
-    if (c.output.checkpoint_interval > 0.0) {
-      spdlog::warn(
-          "output.checkpoint_interval is set but checkpoints are not implemented yet: "
-          "no checkpoint.h5 will be written");
-    }
     if (c.solver.sleeping) {
       spdlog::warn("solver.sleeping = true is not implemented yet: every particle stays awake");
     }
@@ -172,14 +173,123 @@ struct Simulation::Impl {
         hull.mesh, c.ship.contact,
         0.5 * *std::max_element(ice.particles().radius.begin(), ice.particles().radius.end()));
     coupling->setThreads(threads);
+    if (o.parallel_threshold >= 0) {
+      ice.setParallelThreshold(o.parallel_threshold);
+      coupling->setParallelThreshold(o.parallel_threshold);
+    }
     // The waterline stem starts ship.start_gap ahead of the ice edge x = 0 (DESIGN §1).
     start_x = -c.ship.start_gap - particulars.bow_x;
     motion = std::make_unique<ship::PrescribedMotion>(Vector3d(start_x, 0.0, 0.0), c.ship.speed);
     travel_goal = c.ship.travel.value_or(c.ice.length + c.ship.start_gap);
     breaks.reserve(1 << 16);
+    next_load = c.output.load_interval;
+    next_snapshot = c.output.snapshot_interval;
+    next_checkpoint = c.output.checkpoint_interval > 0.0 ? c.output.checkpoint_interval
+                                                         : std::numeric_limits<double>::infinity();
 
-    writer = std::make_unique<ResultsWriter>(dir, c);
-    writer->writeBondPairs(ice.bondModel().pairs);
+    if (o.resume) {
+      restore(*o.resume);
+    } else {
+      writer = std::make_unique<ResultsWriter>(dir, c);
+      writer->writeBondPairs(ice.bondModel().pairs);
+    }
+  }
+
+  /// The state between two steps (checkpoint.hpp lists what and why).
+  Checkpoint capture(double wall_now) const {
+    Checkpoint cp;
+    cp.case_toml = config.resolved_toml;
+    cp.case_name = config.name;
+    cp.time = time;
+    cp.steps = steps;
+    cp.dt = dt;
+    cp.last_step = ice.lastStep();
+    cp.tensile = tensile;
+    cp.shear = shear;
+    cp.next_load = next_load;
+    cp.next_snapshot = next_snapshot;
+    cp.next_checkpoint = next_checkpoint;
+    cp.wall_seconds = wall_before + wall_now;
+    cp.interval_force = interval.force;
+    cp.interval_moment = interval.moment;
+    cp.interval_contacts = interval.contacts;
+    cp.interval_start_time = interval.start_time;
+    cp.interval_start_travel = interval.start_travel;
+    cp.interval_steps = interval.steps;
+    cp.cursor = writer->cursor();
+    cp.load_distance = load_distance;
+    cp.load_force = load_force;
+    cp.pose = motion->pose();
+    cp.particles = ice.state();
+    cp.radius = ice.particles().radius;
+    cp.bonds = ice.bondState();
+    const auto& nl = ice.neighbourList();
+    cp.built_at.assign(nl.builtAt().begin(), nl.builtAt().end());
+    cp.offsets.assign(nl.offsets().begin(), nl.offsets().end());
+    cp.neighbours.assign(nl.neighbours().begin(), nl.neighbours().end());
+    cp.tangential = ice.contactState().tangential;
+    cp.hull_springs = coupling->tangentialHistory();
+    return cp;
+  }
+
+  /// Continues from `cp`: the sheet generated from the same case must match it (particle and
+  /// bond counts, radii bitwise), then every piece of state is overwritten. Throws InputError.
+  void restore(const Checkpoint& cp) {
+    const auto mismatch = [&](const std::string& what) {
+      return InputError(fmt::format(
+          "cannot resume from {}: {} (the checkpoint was written by icedem {} at commit {}; "
+          "this is commit {}). Start the run again without --resume",
+          checkpointPath(dir).string(), what, cp.icedem_version, cp.git_commit, git_commit));
+    };
+    const auto n = ice.particles().size();
+    if (cp.radius.size() != n || cp.bonds.intact.size() != ice.bondModel().size()) {
+      throw mismatch(fmt::format("it holds {} particles and {} bonds, the case gives {} and {}",
+                                 cp.radius.size(), cp.bonds.intact.size(), n,
+                                 ice.bondModel().size()));
+    }
+    if (!std::equal(cp.radius.begin(), cp.radius.end(), ice.particles().radius.begin())) {
+      throw mismatch("the particle radii differ from the sheet this case generates");
+    }
+    if (cp.dt != dt) {
+      throw mismatch(
+          fmt::format("its time step {:.9g} s differs from this case's {:.9g} s", cp.dt, dt));
+    }
+    if (cp.git_commit != git_commit) {
+      spdlog::warn(
+          "resuming a checkpoint of commit {} with commit {}: the results may differ from an "
+          "uninterrupted run",
+          cp.git_commit, git_commit);
+    }
+    time = cp.time;
+    steps = static_cast<long>(cp.steps);
+    tensile = cp.tensile;
+    shear = cp.shear;
+    next_load = cp.next_load;
+    next_snapshot = cp.next_snapshot;
+    next_checkpoint = cp.next_checkpoint;
+    wall_before = cp.wall_seconds;
+    interval.force = cp.interval_force;
+    interval.moment = cp.interval_moment;
+    interval.contacts = cp.interval_contacts;
+    interval.start_time = cp.interval_start_time;
+    interval.start_travel = cp.interval_start_travel;
+    interval.steps = static_cast<long>(cp.interval_steps);
+    load_distance = cp.load_distance;
+    load_force = cp.load_force;
+    motion->setPose(cp.pose);
+    ice.state() = cp.particles;
+    ice.bondState() = cp.bonds;
+    ice.setLastStep(cp.last_step);
+    try {
+      ice.restoreContacts(cp.built_at, cp.offsets, cp.neighbours, cp.tangential);
+      writer = std::make_unique<ResultsWriter>(dir, cp.cursor);
+    } catch (const std::exception& e) {
+      throw mismatch(e.what());
+    }
+    coupling->setTangentialHistory(cp.hull_springs);
+    resumed = true;
+    spdlog::info("resuming at t = {:.6g} s (step {}, travel {:.3f} m) from {}", time, steps,
+                 travel(), checkpointPath(dir).string());
   }
 
   double travel() const { return motion->pose().position.x() - start_x; }
@@ -257,6 +367,10 @@ Simulation::~Simulation() = default;
 void Simulation::step() {
   impl_->step();
 }
+void Simulation::writeCheckpoint() {
+  impl_->writer->flush();
+  app::writeCheckpoint(impl_->dir, impl_->capture(0.0));
+}
 double Simulation::timeStep() const {
   return impl_->dt;
 }
@@ -300,37 +414,55 @@ RunOutcome Simulation::run() {
   const auto total_steps = static_cast<long>(std::ceil(end_time / s.dt - 1e-9));
   const double load_interval = s.config.output.load_interval;
   const double snapshot_interval = s.config.output.snapshot_interval;
-  double next_load = load_interval;
-  double next_flush = 10.0;  // wall seconds between flushes of results.h5
+  const double checkpoint_interval = s.config.output.checkpoint_interval;
+  // Flush policy: results.h5 is flushed (H5Fflush) every 10 s of wall time, after every
+  // snapshot and before every checkpoint; a crash loses at most the rows since then.
+  double next_flush = 10.0;
+  const auto wallNow = [&] {
+    return std::chrono::duration<double>(Clock::now() - wall_start).count();
+  };
+  const auto checkpoint = [&] {
+    s.writer->flush();
+    app::writeCheckpoint(s.dir, s.capture(wallNow()));
+  };
 
-  s.writeSnapshot();
-  s.next_snapshot = snapshot_interval;
+  if (!s.resumed) s.writeSnapshot();
+  const long first_step = s.steps;
   bool stopped = false;
   while (s.steps < total_steps) {
-    if (s.options.stop && s.options.stop->load(std::memory_order_relaxed)) {
+    if ((s.options.stop && s.options.stop->load(std::memory_order_relaxed)) ||
+        (s.options.stop_after_steps > 0 && s.steps >= s.options.stop_after_steps)) {
       stopped = true;
+      checkpoint();
+      spdlog::warn(
+          "stopped at t = {:.6g} s: checkpoint written; continue with icedem run --resume {}",
+          s.time, s.dir.string());
       break;
     }
     s.step();
     s.interval.add(s.last_load);
     if (!s.breaks.empty()) s.recordBreaks();
     s.checkOrThrow();  // every step: a blown-up state must never reach the neighbour search
-    if (s.time >= next_load - 1e-12) {
+    if (s.time >= s.next_load - 1e-12) {
       s.writeLoadRow();
-      next_load += load_interval;
+      s.next_load += load_interval;
     }
     if (s.time >= s.next_snapshot - 1e-12) {
       s.writeSnapshot();
       s.next_snapshot += snapshot_interval;
     }
-    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    if (s.time >= s.next_checkpoint - 1e-12 && s.steps < total_steps) {
+      s.next_checkpoint += checkpoint_interval;
+      checkpoint();
+    }
+    const double wall = wallNow();
     if (wall >= next_flush) {
       s.writer->flush();
       next_flush = wall + 10.0;
     }
     if (s.steps % 200 == 0) {
       progress.update(s.time, s.travel(), static_cast<double>(s.steps) / total_steps,
-                      s.steps / std::max(wall, 1e-9), -s.last_load.force.x());
+                      (s.steps - first_step) / std::max(wall, 1e-9), -s.last_load.force.x());
     }
   }
   s.checkOrThrow();
@@ -338,9 +470,13 @@ RunOutcome Simulation::run() {
   s.writeSnapshot();
   s.writer->flush();
   progress.finish();
-  const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  const double wall = s.wall_before + wallNow();
   RunOutcome outcome;
   outcome.complete = !stopped;
+  if (outcome.complete) {  // a finished run has nothing to resume; drop the stale state
+    std::error_code ec;
+    std::filesystem::remove(checkpointPath(s.dir), ec);
+  }
   outcome.summary = s.summary(outcome.complete, wall);
   writeJsonFile(s.dir / "summary.json", outcome.summary);
   return outcome;

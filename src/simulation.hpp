@@ -19,11 +19,23 @@
 
 namespace icedem::app {
 
+struct Checkpoint;
+
 struct RunOptions {
   std::filesystem::path output_dir;         ///< DIR; default runs/<case name>
   int threads = 0;                          ///< 0: solver.threads, then all cores
   bool show_progress = true;                ///< progress line on stderr
-  const std::atomic<bool>* stop = nullptr;  ///< set by SIGINT/SIGTERM: stop cleanly
+  const std::atomic<bool>* stop = nullptr;  ///< set by SIGINT/SIGTERM: checkpoint, then stop
+  /// Resume (icedem run --resume): the state to continue from; output_dir must be the run's
+  /// directory and the case the checkpoint's own (readCheckpoint, checkpoint.hpp).
+  std::shared_ptr<const Checkpoint> resume;
+  /// Stop as if signalled once this many steps (counted from t = 0) are done; 0: never.
+  /// For tests and for splitting a run into pieces of a known length.
+  long stop_after_steps = 0;
+  /// Loops over fewer items than this run serially (IceSolver/HullIceCoupling
+  /// setParallelThreshold); negative: the libraries' defaults. Tests set 0 so that a tiny
+  /// case exercises every thread.
+  std::int64_t parallel_threshold = -1;
 };
 
 struct RunOutcome {
@@ -40,6 +52,9 @@ class Simulation {
 
   /// Runs until the ship has travelled ship.travel, or a stop is requested.
   RunOutcome run();
+
+  /// Writes DIR/checkpoint.h5 now (after flushing results.h5): the state between two steps.
+  void writeCheckpoint();
 
   /// Advances the whole system by one time step (all phases, in order).
   void step();

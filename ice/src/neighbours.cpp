@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace icedem::ice {
 
@@ -118,6 +119,29 @@ void NeighbourList::build(std::span<const Vec3> x, std::span<const double> r, do
     scan(i, [&](std::uint32_t j) { out[k++] = j; });
     std::sort(out, out + k);
   }
+}
+
+void NeighbourList::restore(std::span<const Vec3> built_at, std::span<const std::uint32_t> offsets,
+                            std::span<const std::uint32_t> neighbours, double skin) {
+  const std::size_t n = built_at.size();
+  if (offsets.size() != n + 1 || offsets.front() != 0 || offsets.back() != neighbours.size()) {
+    throw std::invalid_argument("neighbour list restore: offsets do not match the pairs");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (offsets[i] > offsets[i + 1]) {
+      throw std::invalid_argument("neighbour list restore: offsets not ascending");
+    }
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      if (neighbours[k] <= i || neighbours[k] >= n) {
+        throw std::invalid_argument("neighbour list restore: partner index out of range");
+      }
+    }
+  }
+  skin_ = skin;
+  ++builds_;
+  built_at_.assign(built_at.begin(), built_at.end());
+  offsets_.assign(offsets.begin(), offsets.end());
+  neighbours_.assign(neighbours.begin(), neighbours.end());
 }
 
 bool NeighbourList::needsRebuild(std::span<const Vec3> x, int threads) const {

@@ -265,8 +265,26 @@ void IceSolver::rebuildContacts() {
   old_offsets_.assign(neighbours_.offsets().begin(), neighbours_.offsets().end());
   old_neighbours_.assign(neighbours_.neighbours().begin(), neighbours_.neighbours().end());
   std::swap(old_tangential_, contacts_.tangential);
-
   neighbours_.build(state_.position, model_.radius, skin_, threads_);
+  installContactPairs(true);
+}
+
+void IceSolver::restoreContacts(std::span<const Vec3> built_at,
+                                std::span<const std::uint32_t> offsets,
+                                std::span<const std::uint32_t> neighbours,
+                                std::span<const Vec3> tangential) {
+  if (built_at.size() != model_.size() || tangential.size() != neighbours.size()) {
+    throw std::invalid_argument("contact restore: " + std::to_string(built_at.size()) +
+                                " positions for " + std::to_string(model_.size()) + " particles, " +
+                                std::to_string(tangential.size()) + " histories for " +
+                                std::to_string(neighbours.size()) + " pairs");
+  }
+  neighbours_.restore(built_at, offsets, neighbours, skin_);
+  installContactPairs(false);
+  std::copy(tangential.begin(), tangential.end(), contacts_.tangential.begin());
+}
+
+void IceSolver::installContactPairs(bool carry_history) {
   const std::uint32_t n = model_.size();
   const auto off = neighbours_.offsets();
   const auto nb = neighbours_.neighbours();
@@ -278,7 +296,7 @@ void IceSolver::rebuildContacts() {
   contact_force_.resize(count);
   contact_torque_i_.resize(count);
   contact_torque_j_.resize(count);
-  const bool carry = old_offsets_.size() == static_cast<std::size_t>(n) + 1;
+  const bool carry = carry_history && old_offsets_.size() == static_cast<std::size_t>(n) + 1;
   const auto ni = static_cast<std::int64_t>(n);
   parallelFor(ni, threads_, parallel_min_, [&](std::int64_t ii) {
     const auto i = static_cast<std::uint32_t>(ii);

@@ -32,6 +32,10 @@ class NeighbourList {
   double skin() const { return skin_; }
   std::span<const Vec3> builtAt() const { return built_at_; }  ///< [N] m, positions at the build
   std::uint64_t builds() const { return builds_; }
+  /// Checkpoint restore: the list exactly as saved from builtAt(), offsets(), neighbours()
+  /// (same skin). Throws std::invalid_argument when the arrays are inconsistent.
+  void restore(std::span<const Vec3> built_at, std::span<const std::uint32_t> offsets,
+               std::span<const std::uint32_t> neighbours, double skin);
 
  private:
   std::vector<std::uint32_t> offsets_;     ///< [N+1] pairs of i are [offsets[i], offsets[i+1])

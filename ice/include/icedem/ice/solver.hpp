@@ -134,6 +134,16 @@ class IceSolver {
   /// tenth of its radius per step (the explicit scheme no longer resolves its contacts).
   StepCheck check() const;
 
+  // ---- checkpoints (the rest of the state is state(), bondState() and lastStep()) ----
+  /// Restores the Verlet list as saved from neighbourList() (builtAt, offsets, neighbours)
+  /// with its contact histories contactState().tangential [P], so that a resumed run rebuilds
+  /// at the same steps and carries the same springs as the uninterrupted one.
+  /// Throws std::invalid_argument when the arrays do not fit this sheet.
+  void restoreContacts(std::span<const Vec3> built_at, std::span<const std::uint32_t> offsets,
+                       std::span<const std::uint32_t> neighbours, std::span<const Vec3> tangential);
+  /// Sets lastStep() (s): the interval the first incremental update after a restore spans.
+  void setLastStep(double dt) { dt_prev_ = dt; }
+
   void setThreads(int n);  ///< 0: all cores
   /// Loops over fewer items than this run on the calling thread (a fork/join costs more
   /// than the work); default 4096. Tests set 0 to exercise the threads on small scenes.
@@ -153,6 +163,7 @@ class IceSolver {
   void buildBonds(std::vector<std::array<std::uint32_t, 2>> pairs);
   void buildBondIncidence();
   void rebuildContacts();
+  void installContactPairs(bool carry_history);  ///< contact arrays for neighbours_
 
   IceParams params_;
   ParticleModel model_;

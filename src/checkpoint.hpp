@@ -1,0 +1,88 @@
+// DIR/checkpoint.h5: the complete state of a run between two time steps (issue 9, DESIGN §6
+// `icedem run --resume DIR`), enough to continue it bitwise as if it had never stopped.
+//
+// checkpoint.h5
+//   /                 attributes format (1), icedem_version, git_commit, case_toml (the resolved
+//                     case), case_name, time, steps, dt, last_step, tensile, shear, next_load,
+//                     next_snapshot, next_checkpoint, wall_seconds, load_rows, fracture_rows,
+//                     snapshots (the results.h5 cursor), interval_* (the open load interval)
+//   /interval/force [3] N, moment [3] N m      sums over the open load interval
+//   /ship/position [3] m, orientation [4] (x y z w), velocity [3], angular_velocity [3]
+//   /particles/position, velocity, angular_velocity, force, torque [N x 3]; orientation [N x 4]
+//             (x y z w); radius [N] m (checked against the regenerated sheet)
+//   /bonds/intact [M] u8, normal_force [M], shear_force [M x 3], twist_moment [M],
+//         bend_moment [M x 3], normal [M x 3], sigma_max [M], tau_max [M]
+//   /contacts/built_at [N x 3], offsets [N+1], neighbours [P], tangential [P x 3]
+//             (the ice-ice Verlet list and its tangential springs)
+//   /hull_contacts/particle [H], kind [H], a [H], b [H], spring [H x 3]
+//   /loads/distance [n] m, force [n x 3] N   (the steady-window statistics' input)
+// No random numbers are drawn during a run (size_jitter is used when the sheet is generated),
+// so there is no RNG state: the sheet is regenerated from the case and then overwritten.
+//
+// Atomicity: the file is written as checkpoint.h5.tmp, fsync-ed, renamed over checkpoint.h5
+// and the directory fsync-ed, so DIR/checkpoint.h5 is always one whole checkpoint.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "icedem/coupling/hull_coupling.hpp"
+#include "icedem/ice/bonds.hpp"
+#include "icedem/ice/particles.hpp"
+#include "icedem/ship/motion.hpp"
+#include "results_writer.hpp"
+
+namespace icedem::app {
+
+struct Checkpoint {
+  // Identity of the run.
+  std::string case_toml;  ///< CaseConfig::resolved_toml
+  std::string case_name;
+  std::string icedem_version;
+  std::string git_commit;
+
+  // Loop counters.
+  double time = 0.0;       ///< s, simulated time at the end of the last step
+  std::int64_t steps = 0;  ///< steps done
+  double dt = 0.0;         ///< s, time step of the run
+  double last_step = 0.0;  ///< s, IceSolver::lastStep()
+  std::uint64_t tensile = 0, shear = 0;
+  double next_load = 0.0, next_snapshot = 0.0, next_checkpoint = 0.0;  ///< s
+  double wall_seconds = 0.0;  ///< wall time spent before this checkpoint, s
+
+  // The open load interval (simulation.cpp LoadAccumulator).
+  Eigen::Vector3d interval_force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d interval_moment = Eigen::Vector3d::Zero();
+  double interval_contacts = 0.0;
+  double interval_start_time = 0.0;
+  double interval_start_travel = 0.0;
+  std::int64_t interval_steps = 0;
+
+  ResultsWriter::Cursor cursor;
+  std::vector<double> load_distance;        ///< [n] m
+  std::vector<Eigen::Vector3d> load_force;  ///< [n] N
+
+  ship::Pose pose;
+  ice::ParticleState particles;
+  std::vector<double> radius;  ///< [N] m
+  ice::BondState bonds;
+  std::vector<ice::Vec3> built_at;
+  std::vector<std::uint32_t> offsets, neighbours;
+  std::vector<ice::Vec3> tangential;
+  std::vector<coupling::TangentialHistoryEntry> hull_springs;
+};
+
+/// DIR/checkpoint.h5
+std::filesystem::path checkpointPath(const std::filesystem::path& dir);
+
+/// Writes `c` to dir/checkpoint.h5 atomically (see the header). Throws std::runtime_error.
+void writeCheckpoint(const std::filesystem::path& dir, const Checkpoint& c);
+
+/// Reads dir/checkpoint.h5. Throws InputError naming the file when it is missing, unreadable
+/// or inconsistent.
+Checkpoint readCheckpoint(const std::filesystem::path& dir);
+
+}  // namespace icedem::app

@@ -1,0 +1,325 @@
+// Reliability of a run (issue 9): determinism across thread counts and repeated runs, and
+// checkpoint/resume — in process, after SIGTERM and after kill -9 — giving results bitwise
+// equal to those of an uninterrupted run.
+#include "checkpoint.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "case_schema.hpp"
+#include "errors.hpp"
+#include "h5.hpp"
+#include "simulation.hpp"
+#include "test_util.hpp"
+
+extern char** environ;
+
+namespace icedem::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ScratchDir;
+using testing::tinyCase;
+
+/// The tiny case with 3 m of travel, so that it breaks ice and has several load intervals,
+/// snapshots and fracture rows.
+std::string longerTinyCase(const std::string& output_extra = "") {
+  std::string text = tinyCase();
+  const auto at = text.find("travel = 1.2");
+  text.replace(at, 12, "travel = 3.0");
+  return text + output_extra;
+}
+
+/// Every row dataset and snapshot of results.h5, as raw bytes by path (wall-clock free).
+std::map<std::string, std::vector<unsigned char>> resultBytes(const fs::path& file) {
+  std::map<std::string, std::vector<unsigned char>> out;
+  const h5::File f = h5::File::openReadOnly(file);
+  const auto add = [&](const std::string& path, bool integral) {
+    const h5::Dataset d = f.openDataset(path);
+    std::vector<unsigned char> bytes;
+    if (integral) {
+      const auto v = d.read<std::int64_t>();
+      bytes.resize(v.size() * 8);
+      if (!v.empty()) std::memcpy(bytes.data(), v.data(), bytes.size());
+    } else {
+      const auto v = d.read<double>();
+      bytes.resize(v.size() * 8);
+      if (!v.empty()) std::memcpy(bytes.data(), v.data(), bytes.size());
+    }
+    out[path] = std::move(bytes);
+  };
+  for (const char* p : {"loads/time", "loads/distance", "loads/force", "loads/moment",
+                        "loads/contacts", "fracture/time", "fracture/position"})
+    add(p, false);
+  for (const char* p : {"fracture/bond", "fracture/mode"}) add(p, true);
+  const h5::Group snaps = f.openGroup("snapshots");
+  for (const std::string& name : snaps.members()) {
+    add("snapshots/" + name + "/position", false);
+    add("snapshots/" + name + "/velocity", false);
+    add("snapshots/" + name + "/floe", true);
+    add("bonds/intact/" + name, true);
+  }
+  return out;
+}
+
+/// FNV-1a over every dataset of resultBytes (the whole result in one number).
+std::uint64_t resultHash(const fs::path& file) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& [path, bytes] : resultBytes(file)) {
+    for (char c : path) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+  }
+  return h;
+}
+
+void expectSameResults(const fs::path& a, const fs::path& b) {
+  const auto ra = resultBytes(a / "results.h5");
+  const auto rb = resultBytes(b / "results.h5");
+  ASSERT_EQ(ra.size(), rb.size()) << "different dataset/snapshot count";
+  for (const auto& [path, bytes] : ra) {
+    ASSERT_TRUE(rb.count(path)) << path;
+    EXPECT_TRUE(bytes == rb.at(path))
+        << path << " differs (" << bytes.size() << " vs " << rb.at(path).size() << " bytes)";
+  }
+  std::ifstream sa(a / "summary.json"), sb(b / "summary.json");
+  nlohmann::json ja = nlohmann::json::parse(sa), jb = nlohmann::json::parse(sb);
+  for (auto* j : {&ja, &jb}) {  // wall-clock and location fields
+    for (const char* k : {"wall_seconds", "particle_steps_per_second", "output_dir", "threads"})
+      j->erase(k);
+  }
+  EXPECT_EQ(ja.dump(), jb.dump());
+}
+
+RunOutcome runCase(const CaseConfig& c, const fs::path& out, int threads, long stop_after_steps = 0,
+                   std::shared_ptr<const Checkpoint> resume = nullptr) {
+  RunOptions o;
+  o.output_dir = out;
+  o.threads = threads;
+  o.show_progress = false;
+  o.parallel_threshold = 0;  // every loop on every thread, even on a tiny sheet
+  o.stop_after_steps = stop_after_steps;
+  o.resume = std::move(resume);
+  Simulation sim(c, o);
+  return sim.run();
+}
+
+// Every loop is parallel here (RunOptions::parallel_threshold = 0), so a two-thread step has
+// a dozen fork/joins: on a loaded machine each can cost a scheduler slice. 0.5 m of travel
+// (5,315 steps, 9 broken bonds, hull contacts from step ~1,000) keeps this test short.
+TEST(Determinism, LoadsHashIsTheSameForOneAndTwoThreadsAndRepeatedRuns) {
+  ScratchDir dir;
+  const CaseConfig c = loadCase(dir.write("tiny.toml", tinyCase()), {"ship.travel=0.5"});
+  const auto a = runCase(c, dir / "t1a", 1);
+  runCase(c, dir / "t1b", 1);
+  runCase(c, dir / "t2a", 2);
+  runCase(c, dir / "t2b", 2);
+  ASSERT_TRUE(a.complete);
+  ASSERT_GT(a.summary["fracture"]["broken_bonds"].get<int>(), 0) << "the case must break ice";
+  const std::uint64_t h = resultHash(dir / "t1a" / "results.h5");
+  EXPECT_EQ(resultHash(dir / "t1b" / "results.h5"), h) << "two runs on one thread differ";
+  EXPECT_EQ(resultHash(dir / "t2a" / "results.h5"), h) << "two threads differ from one";
+  EXPECT_EQ(resultHash(dir / "t2b" / "results.h5"), h) << "two runs on two threads differ";
+  expectSameResults(dir / "t1a", dir / "t2b");
+}
+
+TEST(Checkpoint, ResumeGivesBitwiseTheUninterruptedRun) {
+  ScratchDir dir;
+  const CaseConfig c = loadCase(dir.write("tiny.toml", longerTinyCase()), {});
+  const auto full = runCase(c, dir / "full", 1);
+  ASSERT_TRUE(full.complete);
+  const long steps = full.summary["steps"].get<long>();
+  // Stop off any output boundary (mid load interval, between snapshots), twice.
+  const long first = steps / 3 + 7, second = 2 * steps / 3 + 3;
+  const auto part1 = runCase(c, dir / "split", 1, first);
+  ASSERT_FALSE(part1.complete);
+  ASSERT_TRUE(fs::exists(dir / "split" / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(dir / "split" / "checkpoint.h5.tmp"));
+  auto cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "split"));
+  EXPECT_EQ(cp->steps, first);
+  // Resume on two threads, stop again, resume on one: thread counts may change in between.
+  const auto part2 = runCase(c, dir / "split", 2, second, cp);
+  ASSERT_FALSE(part2.complete);
+  cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "split"));
+  EXPECT_EQ(cp->steps, second);
+  const auto part3 = runCase(c, dir / "split", 1, 0, cp);
+  ASSERT_TRUE(part3.complete);
+  EXPECT_FALSE(fs::exists(dir / "split" / "checkpoint.h5")) << "a finished run keeps no checkpoint";
+  expectSameResults(dir / "full", dir / "split");
+}
+
+TEST(Checkpoint, IntervalWritesWholeCheckpointsAndResumeMatches) {
+  ScratchDir dir;
+  const CaseConfig c =
+      loadCase(dir.write("tiny.toml", longerTinyCase("checkpoint_interval = 0.3\n")), {});
+  const auto full = runCase(c, dir / "full", 1);
+  // Stop after the third checkpoint (t = 0.9 s) but before the fourth.
+  const long stop = static_cast<long>(1.05 / full.summary["time_step"].get<double>());
+  runCase(c, dir / "split", 1, stop);
+  const auto cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "split"));
+  EXPECT_EQ(cp->steps, stop) << "a stop writes its own checkpoint";
+  EXPECT_NEAR(cp->next_checkpoint, 1.2, 1e-9);
+  runCase(c, dir / "split", 1, 0, cp);
+  expectSameResults(dir / "full", dir / "split");
+}
+
+TEST(Checkpoint, MismatchedOrMissingCheckpointIsAnInputError) {
+  ScratchDir dir;
+  EXPECT_THROW(readCheckpoint(dir / "nowhere"), InputError);
+  dir.write("junk/checkpoint.h5", "not hdf5");
+  try {
+    readCheckpoint(dir / "junk");
+    FAIL() << "junk accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.h5"), std::string::npos) << e.what();
+  }
+  // A checkpoint of another sheet (other thickness) is refused, naming the mismatch.
+  const CaseConfig c = loadCase(dir.write("tiny.toml", longerTinyCase()), {});
+  runCase(c, dir / "run", 1, 50);
+  auto cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "run"));
+  const CaseConfig other = loadCase(dir.write("tiny.toml", longerTinyCase()), {"ice.length=6.0"});
+  try {
+    runCase(other, dir / "run", 1, 0, cp);
+    FAIL() << "a checkpoint of another sheet was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles"), std::string::npos) << e.what();
+  }
+}
+
+// ---- the CLI process: SIGTERM and kill -9 ----
+
+pid_t spawn(std::vector<std::string> args, const fs::path& log) {
+  args.insert(args.begin(), ICEDEM_BINARY);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, ICEDEM_BINARY, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(rc, 0);
+  return pid;
+}
+
+int waitExit(pid_t pid) {
+  int status = 0;
+  EXPECT_EQ(waitpid(pid, &status, 0), pid);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// Waits up to `seconds` until `file` exists; true when it does.
+bool waitFor(const fs::path& file, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (fs::exists(file)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return fs::exists(file);
+}
+
+/// A run long enough (many seconds) to be interrupted: 8 m of travel at 2 m/s.
+std::string interruptibleCase() {
+  std::string text = tinyCase();
+  text.replace(text.find("travel = 1.2"), 12, "travel = 7.0");
+  return text + "checkpoint_interval = 0.25\n";
+}
+
+TEST(CheckpointCli, SigtermWritesACheckpointAndResumeCompletesBitwise) {
+  ScratchDir dir;
+  const auto case_file = dir.write("tiny.toml", interruptibleCase());
+  ASSERT_EQ(waitExit(spawn({"run", case_file.string(), "-o", (dir / "full").string(), "--quiet"},
+                           dir / "full.log")),
+            0)
+      << slurp(dir / "full.log");
+  const pid_t pid =
+      spawn({"run", case_file.string(), "-o", (dir / "cut").string(), "--quiet"}, dir / "cut.log");
+  ASSERT_TRUE(waitFor(dir / "cut" / "checkpoint.h5", 60.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // mid-way to the next one
+  kill(pid, SIGTERM);
+  ASSERT_EQ(waitExit(pid), 0) << slurp(dir / "cut.log");
+  ASSERT_TRUE(fs::exists(dir / "cut" / "checkpoint.h5")) << slurp(dir / "cut.log");
+  EXPECT_NE(slurp(dir / "cut.log").find("--resume"), std::string::npos) << slurp(dir / "cut.log");
+  ASSERT_EQ(
+      waitExit(spawn({"run", "--resume", (dir / "cut").string(), "--quiet"}, dir / "resume.log")),
+      0)
+      << slurp(dir / "resume.log");
+  expectSameResults(dir / "full", dir / "cut");
+}
+
+TEST(CheckpointCli, KillNineAtRandomMomentsThenResumeCompletesBitwise) {
+  ScratchDir dir;
+  const auto case_file = dir.write("tiny.toml", interruptibleCase());
+  ASSERT_EQ(waitExit(spawn({"run", case_file.string(), "-o", (dir / "full").string(), "--quiet"},
+                           dir / "full.log")),
+            0);
+  const double full_wall =
+      nlohmann::json::parse(slurp(dir / "full" / "summary.json"))["wall_seconds"].get<double>();
+  std::mt19937 rng(12345);  // the moments vary with the machine's speed anyway
+  const fs::path out = dir / "killed";
+  // Kill twice at random moments after the first checkpoint, resuming in between.
+  std::vector<std::string> args = {"run", case_file.string(), "-o", out.string(), "--quiet"};
+  for (int round = 0; round < 2; ++round) {
+    const pid_t pid = spawn(args, dir / "killed.log");
+    ASSERT_TRUE(waitFor(out / "checkpoint.h5", 60.0)) << slurp(dir / "killed.log");
+    const double delay = std::uniform_real_distribution<double>(0.0, 0.4)(rng) * full_wall;
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    kill(pid, SIGKILL);
+    const int code = waitExit(pid);
+    if (code != 128 + SIGKILL) break;  // it finished first: nothing left to resume
+
+    // results.h5 opens (here and with h5py) and holds every load row up to the checkpoint.
+    const auto cp = readCheckpoint(out);
+    {
+      const h5::File f = h5::File::openReadOnly(out / "results.h5");
+      EXPECT_GE(f.openDataset("loads/time").rows(), cp.cursor.load_rows);
+      EXPECT_GE(f.openGroup("snapshots").members().size(), cp.cursor.snapshots);
+    }
+    const std::string py =
+        "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r'); "
+        "assert f['loads/force'].shape[0] >= " +
+        std::to_string(cp.cursor.load_rows) + "\" " + (out / "results.h5").string();
+    EXPECT_EQ(std::system(py.c_str()), 0) << "h5py cannot open results.h5 after kill -9";
+    std::filesystem::remove(out / "checkpoint.h5.tmp");  // a half-written one may be left
+    args = {"run", "--resume", out.string(), "--quiet"};
+  }
+  if (fs::exists(out / "checkpoint.h5")) {
+    ASSERT_EQ(waitExit(spawn({"run", "--resume", out.string(), "--quiet"}, dir / "resume.log")), 0)
+        << slurp(dir / "resume.log");
+  }
+  expectSameResults(dir / "full", out);
+}
+
+TEST(CheckpointCli, ResumeArgumentErrors) {
+  ScratchDir dir;
+  const auto case_file = dir.write("tiny.toml", tinyCase());
+  EXPECT_EQ(waitExit(spawn({"run", "--resume", (dir / "none").string()}, dir / "a.log")), 2);
+  EXPECT_NE(slurp(dir / "a.log").find("checkpoint.h5"), std::string::npos) << slurp(dir / "a.log");
+  EXPECT_EQ(
+      waitExit(spawn({"run", case_file.string(), "--resume", dir.path().string()}, dir / "b.log")),
+      2);
+  EXPECT_NE(slurp(dir / "b.log").find("--resume"), std::string::npos) << slurp(dir / "b.log");
+  EXPECT_EQ(waitExit(spawn({"run"}, dir / "c.log")), 2);
+}
+
+}  // namespace
+}  // namespace icedem::app
