@@ -3,21 +3,18 @@
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 
-# Commit captured at configure time ("unknown" outside git); re-run CMake to refresh it.
-set(ICEDEM_GIT_COMMIT unknown)
-find_package(Git QUIET)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE git_out OUTPUT_STRIP_TRAILING_WHITESPACE
-                  RESULT_VARIABLE git_rc ERROR_QUIET)
-  if(git_rc EQUAL 0 AND git_out)
-    set(ICEDEM_GIT_COMMIT ${git_out})
-  endif()
-endif()
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
+# The commit is read at every build, not only at configure time (results.h5, summary.json and
+# checkpoints record it): src/git_commit.cmake rewrites generated/git_commit.cpp when it changed.
+set(GIT_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.cpp)
+set(GIT_COMMIT_SCRIPT ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${GIT_COMMIT_CPP}
+                      -P ${CMAKE_CURRENT_SOURCE_DIR}/git_commit.cmake)
+execute_process(COMMAND ${GIT_COMMIT_SCRIPT})
+add_custom_target(icedem_git_commit COMMAND ${GIT_COMMIT_SCRIPT} BYPRODUCTS ${GIT_COMMIT_CPP}
+                  VERBATIM)
 
-add_library(icedem_app STATIC ${APP_SOURCES})
+add_library(icedem_app STATIC ${APP_SOURCES} ${GIT_COMMIT_CPP})
+add_dependencies(icedem_app icedem_git_commit)
 # The source tree's assets/ (default case of `icedem bench`, tests).
 target_compile_definitions(icedem_app PUBLIC ICEDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(icedem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
