@@ -323,3 +323,38 @@ TEST(CheckpointCli, ResumeArgumentErrors) {
 
 }  // namespace
 }  // namespace icedem::app
+
+namespace icedem::app {
+namespace {
+
+TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
+  ScratchDir dir;
+  const CaseConfig c = loadCase(dir.write("tiny.toml", tinyCase()), {});
+  runCase(c, dir / "run", 1, 4000);  // stopped: checkpoint at step 4000, hull in the ice
+  const auto before = fs::last_write_time(dir / "run" / "results.h5");
+  const auto log = dir / "bench.json";
+  {
+    std::vector<std::string> args = {ICEDEM_BINARY, "bench", "--from", (dir / "run").string(),
+                                     "--steps", "50", "--warmup", "0", "--json"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, ICEDEM_BINARY, &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    ASSERT_EQ(waitExit(pid), 0);
+  }
+  const auto j = nlohmann::json::parse(slurp(log));
+  EXPECT_EQ(j["start"], "checkpoint");
+  const double dt = j["time_step"].get<double>();
+  EXPECT_NEAR(j["simulated_time"].get<double>(), 4050 * dt, 1e-9);
+  EXPECT_GT(j["particle_steps_per_second"].get<double>(), 0.0);
+  EXPECT_TRUE(fs::exists(dir / "run" / "checkpoint.h5"));
+  EXPECT_EQ(fs::last_write_time(dir / "run" / "results.h5"), before) << "bench modified the run";
+}
+
+}  // namespace
+}  // namespace icedem::app
