@@ -121,6 +121,7 @@ struct Simulation::Impl {
   double next_checkpoint = 0.0;  ///< s; +inf without output.checkpoint_interval
   double wall_before = 0.0;      ///< s, wall time of the run before the resume
   bool resumed = false;
+  double output_seconds = 0.0;  ///< wall s in output: rows, snapshots, flushes, checkpoints
 
   // Output.
   std::unique_ptr<ResultsWriter> writer;
@@ -421,7 +422,14 @@ RunOutcome Simulation::run() {
   const auto wallNow = [&] {
     return std::chrono::duration<double>(Clock::now() - wall_start).count();
   };
+  // Wall time spent writing output (summary.json output_seconds; issue 8: <= 5 % of the run).
+  struct OutputTimer {
+    double& total;
+    Clock::time_point start = Clock::now();
+    ~OutputTimer() { total += std::chrono::duration<double>(Clock::now() - start).count(); }
+  };
   const auto checkpoint = [&] {
+    OutputTimer timer{s.output_seconds};
     s.writer->flush();
     app::writeCheckpoint(s.dir, s.capture(wallNow()));
   };
@@ -441,13 +449,18 @@ RunOutcome Simulation::run() {
     }
     s.step();
     s.interval.add(s.last_load);
-    if (!s.breaks.empty()) s.recordBreaks();
     s.checkOrThrow();  // every step: a blown-up state must never reach the neighbour search
+    if (!s.breaks.empty()) {
+      OutputTimer timer{s.output_seconds};
+      s.recordBreaks();
+    }
     if (s.time >= s.next_load - 1e-12) {
+      OutputTimer timer{s.output_seconds};
       s.writeLoadRow();
       s.next_load += load_interval;
     }
     if (s.time >= s.next_snapshot - 1e-12) {
+      OutputTimer timer{s.output_seconds};
       s.writeSnapshot();
       s.next_snapshot += snapshot_interval;
     }
@@ -457,6 +470,7 @@ RunOutcome Simulation::run() {
     }
     const double wall = wallNow();
     if (wall >= next_flush) {
+      OutputTimer timer{s.output_seconds};
       s.writer->flush();
       next_flush = wall + 10.0;
     }
@@ -493,6 +507,7 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
   out["steps"] = steps;
   out["simulated_time"] = time;
   out["wall_seconds"] = wall;
+  out["output_seconds"] = output_seconds;  // this piece of the run (since the last resume)
   out["particle_steps_per_second"] =
       finiteOrNull(static_cast<double>(ice.particles().size()) * steps / std::max(wall, 1e-9));
   out["threads"] = threads;
