@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -157,6 +158,19 @@ CLI::Validator numberAbove(double low, bool inclusive) {
         return fmt::format("expected a number {} {}, got '{}'", inclusive ? ">=" : ">", low, s);
       },
       fmt::format("NUMBER {} {}", inclusive ? ">=" : ">", low));
+}
+
+CLI::Validator integerAtLeast(long low) {
+  return CLI::Validator(
+      [low](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long v = std::strtol(s.c_str(), &end, 10);
+        const bool ok = end != s.c_str() && *end == '\0' && errno == 0 && v >= low;
+        if (ok) return {};
+        return fmt::format("expected an integer >= {}, got '{}'", low, s);
+      },
+      fmt::format("INT >= {}", low));
 }
 
 std::vector<std::string> commandNames() {

@@ -34,4 +34,8 @@ std::vector<std::string> commandNames();
 /// CLI11's PositiveNumber / NonNegativeNumber print their upper bound, DBL_MAX, in full.
 CLI::Validator numberAbove(double low, bool inclusive);
 
+/// Option check "an integer >= low" for integer options, naming the rule ("--jobs: expected an
+/// integer >= 1, got '0'"); a fraction such as 1.5 is refused with the same message.
+CLI::Validator integerAtLeast(long low);
+
 }  // namespace icedem::app
