@@ -1,6 +1,8 @@
 // `icedem sweep CASE.toml --vary KEY=V1,V2,... [--vary ...] [-j N] [-o DIR]` (DESIGN §6,
 // issue 7): runs every point of the cross product as a child `icedem run` process, N at a
-// time, with the threads split between them; `--emit slurm` writes a job-array script
+// time, with the threads split between them. `icedem sweep SWEEP.toml` takes the case, the
+// --set and the --vary values from a sweep file instead (sweep.hpp, SweepFile, e.g.
+// assets/cases/sweeps/thickness_demo.toml). `--emit slurm` writes a job-array script
 // instead, `--run-point DIR INDEX` runs one point (a Slurm array task), `--collect DIR`
 // builds the table and plots from whatever has finished. Manifest and table: sweep.hpp.
 //
@@ -25,6 +27,8 @@
 #include <string_view>
 #include <thread>
 
+#include "case_schema.hpp"
+#include "cli.hpp"
 #include "commands.hpp"
 #include "errors.hpp"
 #include "json_io.hpp"
@@ -71,7 +75,7 @@ struct SweepArgs {
   std::string case_file;
   std::vector<std::string> vary;
   std::vector<std::string> overrides;  ///< --set: applied to every point, before --vary
-  int jobs = 1;
+  int jobs = 0;                        ///< -j; 0: not given (the sweep file's `jobs`, else 1)
   std::string output_dir;
   std::string emit;
   std::string collect_dir;
@@ -434,20 +438,55 @@ void collect(const SweepArgs& a, const GlobalOptions& g) {
 }
 
 void sweep(const SweepArgs& a, const GlobalOptions& g) {
-  if (a.case_file.empty()) throw InputError("sweep: a case file is required (or --collect DIR)");
-  if (a.vary.empty()) throw InputError("sweep: at least one --vary KEY=V1,V2,... is required");
+  if (a.case_file.empty()) {
+    throw InputError("sweep: a case file or a sweep file is required (or --collect DIR)");
+  }
   if (!a.emit.empty() && a.emit != "slurm") {
     throw InputError(fmt::format("--emit {}: expected 'slurm'", a.emit));
   }
-  const auto axes = parseVarySpecs(a.vary);
+  // The study: from a sweep file, or from the case file and --vary/--set.
+  fs::path case_file = a.case_file;
+  std::vector<std::string> overrides = a.overrides;
+  std::vector<SweepAxis> axes;
+  int jobs = a.jobs;
+  const bool from_file = isSweepFile(a.case_file);
+  if (from_file) {
+    if (!a.vary.empty()) {
+      throw InputError(fmt::format(
+          "--vary {}: {} is a sweep file, whose [vary] table gives the varied keys; use either "
+          "the sweep file or a case file with --vary",
+          a.vary.front(), a.case_file));
+    }
+    SweepFile sf = loadSweepFile(a.case_file);
+    case_file = sf.case_file;
+    overrides = sf.overrides;  // the file's [set], then the command line's --set (later wins)
+    overrides.insert(overrides.end(), a.overrides.begin(), a.overrides.end());
+    axes = std::move(sf.axes);
+    if (jobs <= 0) jobs = sf.jobs;
+  } else {
+    if (a.vary.empty()) {
+      (void)loadCase(a.case_file, a.overrides);  // a broken file: its own error (file:line)
+      throw InputError(fmt::format(
+          "sweep {}: at least one --vary KEY=V1,V2,... is required (or give a sweep file: "
+          "case = \"...\" and a [vary] table, see docs/sweeps.md)",
+          a.case_file));
+    }
+    axes = parseVarySpecs(a.vary);
+  }
+  jobs = std::max(1, jobs);
   const auto points = expandSweep(axes);
-  validateSweep(a.case_file, a.overrides, points);
+  const int solver_threads = validateSweep(case_file, overrides, points);
+  // Slurm: the threads of every point, checked before anything is written.
+  const int cpus_per_task =
+      a.emit == "slurm" ? slurmCpusPerTask(a.cpus_per_task, g.threads, solver_threads) : 0;
 
+  // Default DIR: sweeps/<name of the sweep file, else of the case>.
   const fs::path dir =
       fs::absolute(a.output_dir.empty() ? fs::path("sweeps") / fs::path(a.case_file).stem()
                                         : fs::path(a.output_dir))
           .lexically_normal();
-  json manifest = newManifest(a.case_file, a.overrides, axes, points);
+  json manifest = newManifest(case_file, overrides, axes, points);
+  if (from_file) manifest["sweep_file"] = fs::absolute(a.case_file).lexically_normal().string();
   if (fs::exists(dir / "sweep.json")) {
     json old = loadManifest(dir);
     if (!sameSweep(old, manifest)) {
@@ -485,13 +524,15 @@ void sweep(const SweepArgs& a, const GlobalOptions& g) {
     o.work_dir = fs::current_path();
     o.points = static_cast<int>(points.size());
     o.max_parallel = a.max_parallel;
-    o.cpus_per_task = a.cpus_per_task > 0 ? a.cpus_per_task : (g.threads > 0 ? g.threads : 1);
+    o.cpus_per_task = cpus_per_task;
     o.job_name = "icedem-" + sanitizeName(fs::path(a.case_file).stem().string());
     const fs::path script = dir / "sweep.slurm";
     std::ofstream(script, std::ios::binary) << slurmScript(o);
     fs::permissions(script, fs::perms::owner_exec, fs::perm_options::add);
-    spdlog::info("{} points; submit with  sbatch {}  then  icedem sweep --collect {}",
-                 points.size(), script.string(), dir.string());
+    spdlog::info(
+        "{} points, {} CPUs (threads) each; submit with  sbatch {}  then  icedem sweep "
+        "--collect {}",
+        points.size(), o.cpus_per_task, script.string(), dir.string());
     if (g.json) {
       json r = resultJson(dir, manifest);
       r["slurm_script"] = script.string();
@@ -500,7 +541,6 @@ void sweep(const SweepArgs& a, const GlobalOptions& g) {
     return;
   }
 
-  const int jobs = std::max(1, a.jobs);
   const int threads = std::max(1, (g.threads > 0 ? g.threads : hardwareThreads()) / jobs);
   const Counts c0 = count(manifest);
   if (c0.pending > 0) {
@@ -536,7 +576,9 @@ void registerSweepCommand(CLI::App& app, GlobalOptions& globals) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* cmd = app.add_subcommand(
       "sweep", "Parameter study: one run per point of the cross product of --vary values");
-  cmd->add_option("case", args->case_file, "Case file (TOML)");
+  cmd->add_option(
+      "case", args->case_file,
+      "Case file (TOML), or a sweep file (case = ..., [vary], [set]) instead of --vary");
   cmd->add_option("--vary", args->vary,
                   "KEY=V1,V2,...: values of one case key (repeat for a cross product)")
       ->expected(1)
@@ -546,15 +588,18 @@ void registerSweepCommand(CLI::App& app, GlobalOptions& globals) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
       ->allow_extra_args(false);
-  cmd->add_option("-j,--jobs", args->jobs, "Points run at the same time (threads split)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--jobs", args->jobs,
+                  "Points run at the same time (threads split; default: the sweep file's jobs, "
+                  "else 1)")
+      ->check(integerAtLeast(1));
   cmd->add_option("-o,--output", args->output_dir, "Sweep directory (default sweeps/<case name>)");
   cmd->add_option("--emit", args->emit, "Write a cluster script instead of running: slurm");
   cmd->add_option("--max-parallel", args->max_parallel, "Slurm: at most M array tasks at once (%M)")
-      ->check(CLI::PositiveNumber);
+      ->check(integerAtLeast(1));
   cmd->add_option("--cpus-per-task", args->cpus_per_task,
-                  "Slurm: CPUs (threads) per array task (default --threads, else 1)")
-      ->check(CLI::PositiveNumber);
+                  "Slurm: CPUs = threads of each array task (default --threads, else the case's "
+                  "solver.threads, else 1)")
+      ->check(integerAtLeast(1));
   cmd->add_option("--collect", args->collect_dir,
                   "Build sweep.csv and plots in DIR from the points that have finished");
   cmd->add_option("--run-point", args->run_point,

@@ -1,7 +1,9 @@
 #include "sweep.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -153,17 +155,362 @@ std::vector<SweepPoint> expandSweep(const std::vector<SweepAxis>& axes) {
   return points;
 }
 
-void validateSweep(const fs::path& case_file, const std::vector<std::string>& base_overrides,
-                   const std::vector<SweepPoint>& points) {
+int validateSweep(const fs::path& case_file, const std::vector<std::string>& base_overrides,
+                  const std::vector<SweepPoint>& points) {
+  int max_threads = 0;
   for (const auto& p : points) {
     std::vector<std::string> all = base_overrides;
     all.insert(all.end(), p.overrides.begin(), p.overrides.end());
     try {
-      (void)loadCase(case_file, all);
+      max_threads = std::max(max_threads, loadCase(case_file, all).solver.threads);
     } catch (const InputError& e) {
       throw InputError(fmt::format("sweep point {} ({}): {}", p.index, p.name, e.what()));
     }
   }
+  return max_threads;
+}
+
+// --- sweep files -------------------------------------------------------------------------
+
+namespace {
+
+std::string whereIn(const std::string& file, const toml::source_region& r) {
+  if (r.begin.line == 0) return file;
+  return fmt::format("{}:{}:{}", file, r.begin.line, r.begin.column);
+}
+
+/// A dotted case key as written in a sweep-file message: quoted when it has dots.
+std::string keyText(const std::string& table, const std::string& key) {
+  return key.find('.') == std::string::npos ? table + "." + key : table + ".\"" + key + "\"";
+}
+
+/// Shortest text that reads back to exactly `x`, always with a '.' or exponent (a float).
+std::string realText(double x) {
+  std::string t = fmt::format("{}", x);
+  if (t.find_first_of(".eEni") == std::string::npos) t += ".0";
+  return t;
+}
+
+std::string tomlQuoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    if (ch == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += ch;
+  }
+  return out + "\"";
+}
+
+/// True when `raw` after "v = " is a TOML value: then a plain string must be quoted for
+/// --set to read it back as a string (e.g. "true", "1.5").
+bool isTomlValue(const std::string& raw) {
+  try {
+    const std::string text = "v = " + raw;
+    const toml::table t = toml::parse(std::string_view(text));
+    return t.size() == 1 && t.contains("v");
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+}
+
+bool isPathKey(const std::string& key) {
+  for (const CaseKey& k : caseKeys()) {
+    if (k.name == key) return k.type == KeyType::Path;
+  }
+  return false;
+}
+
+/// The --set text of one sweep-file value; empty when the node has no such form (a table,
+/// a date). Top-level strings are written bare when --set reads them back as the same
+/// string; strings inside arrays are always quoted. `base` resolves relative paths.
+std::string setText(const toml::node& n, bool top, bool path_key, const fs::path& base) {
+  if (const auto* f = n.as_floating_point()) return realText(f->get());
+  if (const auto* i = n.as_integer()) return fmt::format("{}", i->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (const auto* s = n.as_string()) {
+    std::string v = s->get();
+    if (path_key && top && !v.empty() && fs::path(v).is_relative()) {
+      v = (base / v).lexically_normal().string();
+    }
+    const bool bare = top && !v.empty() && v.find_first_of("\"\n") == std::string::npos &&
+                      v.front() != ' ' && v.back() != ' ' && !isTomlValue(v);
+    return bare ? v : tomlQuoted(v);
+  }
+  if (const auto* a = n.as_array()) {
+    std::string t = "[";
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const std::string e = setText(*a->get(k), false, false, base);
+      if (e.empty()) return {};
+      t += (k ? "," : "") + e;
+    }
+    return t + "]";
+  }
+  return {};
+}
+
+/// The leaves of a table, nested tables flattened into dotted keys ([vary.ice] thickness
+/// and "ice.thickness" are the same key), in the order they appear in the file.
+struct Leaf {
+  std::string key;
+  const toml::node* node = nullptr;
+};
+
+void collectLeaves(const toml::table& t, const std::string& prefix, std::vector<Leaf>& out) {
+  for (auto&& [k, v] : t) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const toml::table* sub = v.as_table()) {
+      collectLeaves(*sub, key, out);
+    } else {
+      out.push_back({key, &v});
+    }
+  }
+}
+
+std::vector<Leaf> leavesInFileOrder(const toml::table& t) {
+  std::vector<Leaf> leaves;
+  collectLeaves(t, "", leaves);
+  std::stable_sort(leaves.begin(), leaves.end(), [](const Leaf& a, const Leaf& b) {
+    const auto& pa = a.node->source().begin;
+    const auto& pb = b.node->source().begin;
+    return pa.line != pb.line ? pa.line < pb.line : pa.column < pb.column;
+  });
+  return leaves;
+}
+
+std::string shortText(const toml::node& n) {
+  std::string t = setText(n, false, false, {});
+  if (t.empty()) t = "{...}";
+  if (t.size() > 60) t = t.substr(0, 57) + "...";
+  return t;
+}
+
+}  // namespace
+
+bool isSweepFile(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return false;
+  try {
+    const toml::table t = toml::parse_file(file.string());
+    return t.contains("case") || t.contains("vary");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+SweepFile loadSweepFile(const fs::path& file) {
+  const std::string name = file.string();
+  toml::table root;
+  try {
+    root = toml::parse_file(name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}: TOML syntax error: {}", whereIn(name, e.source()),
+                                 std::string(e.description())));
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: cannot read the sweep file: {}", name, e.what()));
+  }
+  const fs::path folder = fs::absolute(file).parent_path();
+  std::vector<std::string> errors;
+  SweepFile sf;
+
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "case" && key != "jobs" && key != "set" && key != "vary") {
+      errors.push_back(fmt::format(
+          "{}: unknown key '{}' (a sweep file has: case, jobs, [set], [vary]; case keys go "
+          "in [set] or [vary], e.g. [vary] \"ice.thickness\" = [0.4, 0.6])",
+          whereIn(name, k.source()), key));
+    }
+  }
+
+  // case = "PATH" (relative to the sweep file)
+  if (const toml::node* n = root.get("case")) {
+    const auto* s = n->as_string();
+    if (!s || s->get().empty()) {
+      errors.push_back(
+          fmt::format("{}: case = {}: expected the case file's path (a string, "
+                      "relative to this file)",
+                      whereIn(name, n->source()), shortText(*n)));
+    } else {
+      fs::path p = s->get();
+      if (p.is_relative()) p = folder / p;
+      p = p.lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(p, ec)) {
+        errors.push_back(fmt::format("{}: case = {}: file not found: {}",
+                                     whereIn(name, n->source()), tomlQuoted(s->get()), p.string()));
+      } else {
+        sf.case_file = p;
+      }
+    }
+  } else {
+    errors.push_back(fmt::format(
+        "{}: missing key 'case' (the case file to vary, relative to this file, e.g. case = "
+        "\"../demo.toml\")",
+        name));
+  }
+
+  // jobs = N >= 1
+  if (const toml::node* n = root.get("jobs")) {
+    const auto* i = n->as_integer();
+    if (!i || i->get() < 1 || i->get() > 4096) {
+      errors.push_back(
+          fmt::format("{}: jobs = {}: expected an integer in [1, 4096] (points "
+                      "run at the same time)",
+                      whereIn(name, n->source()), shortText(*n)));
+    } else {
+      sf.jobs = static_cast<int>(i->get());
+    }
+  }
+
+  // [set]: one value per key
+  struct Source {
+    std::string where;  ///< file:line:col of the value
+    std::string label;  ///< set."ice.thickness" / vary."ice.thickness"[2]
+  };
+  std::vector<Source> set_sources;
+  if (const toml::node* n = root.get("set")) {
+    if (const toml::table* t = n->as_table()) {
+      for (const Leaf& l : leavesInFileOrder(*t)) {
+        const std::string text = setText(*l.node, true, isPathKey(l.key), folder);
+        const Source src{whereIn(name, l.node->source()), keyText("set", l.key)};
+        if (text.empty()) {
+          errors.push_back(
+              fmt::format("{}: {}: expected a value (number, string, boolean or "
+                          "array), got {}",
+                          src.where, src.label, shortText(*l.node)));
+          continue;
+        }
+        sf.overrides.push_back(l.key + "=" + text);
+        set_sources.push_back(src);
+      }
+    } else {
+      errors.push_back(
+          fmt::format("{}: set = {}: expected a table [set] of case keys, e.g. "
+                      "\"ship.speed\" = 1.028",
+                      whereIn(name, n->source()), shortText(*n)));
+    }
+  }
+
+  // [vary]: one non-empty array per key
+  std::vector<std::vector<Source>> vary_sources;
+  if (const toml::node* n = root.get("vary")) {
+    const toml::table* t = n->as_table();
+    if (!t) {
+      errors.push_back(
+          fmt::format("{}: vary = {}: expected a table [vary] of case keys, e.g. "
+                      "\"ice.thickness\" = [0.4, 0.6]",
+                      whereIn(name, n->source()), shortText(*n)));
+    } else {
+      const std::vector<Leaf> leaves = leavesInFileOrder(*t);
+      if (leaves.empty()) {
+        errors.push_back(
+            fmt::format("{}: [vary] is empty: give at least one case key and its "
+                        "values, e.g. \"ice.thickness\" = [0.4, 0.6]",
+                        whereIn(name, n->source())));
+      }
+      std::set<std::string> seen;
+      for (const Leaf& l : leaves) {
+        const std::string where = whereIn(name, l.node->source());
+        const std::string label = keyText("vary", l.key);
+        const auto* a = l.node->as_array();
+        if (!a || a->empty()) {
+          errors.push_back(
+              fmt::format("{}: {} = {}: expected a non-empty array of the "
+                          "values to run, e.g. [0.4, 0.6]",
+                          where, label, shortText(*l.node)));
+          continue;
+        }
+        if (!seen.insert(l.key).second) {
+          errors.push_back(fmt::format("{}: {}: the key is varied twice", where, label));
+          continue;
+        }
+        SweepAxis axis;
+        axis.key = l.key;
+        std::vector<Source> sources;
+        for (std::size_t k = 0; k < a->size(); ++k) {
+          const toml::node& e = *a->get(k);
+          const std::string text = setText(e, true, isPathKey(l.key), folder);
+          const Source src{whereIn(name, e.source()), fmt::format("{}[{}]", label, k)};
+          if (text.empty()) {
+            errors.push_back(
+                fmt::format("{}: {} = {}: expected a value (number, string, "
+                            "boolean or array)",
+                            src.where, src.label, shortText(e)));
+            continue;
+          }
+          axis.values.push_back(text);
+          sources.push_back(src);
+        }
+        sf.axes.push_back(std::move(axis));
+        vary_sources.push_back(std::move(sources));
+      }
+    }
+  } else {
+    errors.push_back(
+        fmt::format("{}: missing table [vary] (the case keys to vary and their values, e.g. [vary] "
+                    "\"ice.thickness\" = [0.4, 0.6, 0.8])",
+                    name));
+  }
+
+  // Every value against the case, so that the error names the line that holds it.
+  if (errors.empty()) {
+    try {
+      (void)loadCase(sf.case_file, {});
+    } catch (const InputError& e) {
+      errors.push_back(fmt::format("{}: case {} is not a valid case:\n{}", name,
+                                   sf.case_file.string(), e.what()));
+    }
+  }
+  if (errors.empty()) {
+    for (std::size_t i = 0; i < sf.overrides.size(); ++i) {
+      try {
+        (void)loadCase(sf.case_file, {sf.overrides[i]});
+      } catch (const InputError& e) {
+        errors.push_back(
+            fmt::format("{}: {}: {}", set_sources[i].where, set_sources[i].label, e.what()));
+      }
+    }
+  }
+  if (errors.empty()) {
+    const std::vector<std::string> keys = caseKeyNames();
+    for (std::size_t a = 0; a < sf.axes.size(); ++a) {
+      // An unknown key: one error (for its first value), not one per value.
+      const bool known = std::find(keys.begin(), keys.end(), sf.axes[a].key) != keys.end();
+      for (std::size_t k = 0; k < (known ? sf.axes[a].values.size() : 1); ++k) {
+        std::vector<std::string> ov = sf.overrides;
+        ov.push_back(sf.axes[a].key + "=" + sf.axes[a].values[k]);
+        try {
+          (void)loadCase(sf.case_file, ov);
+        } catch (const InputError& e) {
+          errors.push_back(fmt::format("{}: {}: {}", vary_sources[a][k].where,
+                                       vary_sources[a][k].label, e.what()));
+        }
+      }
+    }
+  }
+  if (!errors.empty()) {
+    std::string msg;
+    for (const auto& line : errors) msg += (msg.empty() ? "" : "\n") + line;
+    throw InputError(msg);
+  }
+  return sf;
+}
+
+int slurmCpusPerTask(int cpus_per_task, int threads, int solver_threads) {
+  if (cpus_per_task > 0 && threads > 0 && cpus_per_task != threads) {
+    throw InputError(fmt::format(
+        "--cpus-per-task {} and --threads {} differ: every array task runs its point with "
+        "its --cpus-per-task CPUs as threads; give one of them",
+        cpus_per_task, threads));
+  }
+  if (cpus_per_task > 0) return cpus_per_task;
+  if (threads > 0) return threads;
+  if (solver_threads > 0) return solver_threads;
+  return 1;
 }
 
 json newManifest(const fs::path& case_file, const std::vector<std::string>& base_overrides,

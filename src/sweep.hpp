@@ -51,9 +51,45 @@ std::string sanitizeName(const std::string& text);
 /// Loads the case with `base_overrides` + each point's overrides (loadCase), so every
 /// point is known to be valid before anything runs. Throws InputError:
 /// "sweep point 3 (ice.thickness=abc): --set ice.thickness=abc: ...".
-void validateSweep(const std::filesystem::path& case_file,
-                   const std::vector<std::string>& base_overrides,
-                   const std::vector<SweepPoint>& points);
+/// Returns the largest solver.threads of the resolved points (0: every point leaves it to
+/// the command line / all cores), for the Slurm script's --cpus-per-task.
+int validateSweep(const std::filesystem::path& case_file,
+                  const std::vector<std::string>& base_overrides,
+                  const std::vector<SweepPoint>& points);
+
+/// A sweep file: one parameter study as a file, so that it runs with one command,
+/// `icedem sweep FILE.toml` (assets/cases/sweeps/, docs/sweeps.md). TOML:
+///
+///   case = "../demo.toml"                      # required: the case, relative to this file
+///   jobs = 2                                   # optional: the default of -j
+///   [set]                                      # optional: as --set, for every point
+///   "ship.speed" = 1.028
+///   [vary]                                     # required: one axis per key, in file order
+///   "ice.thickness" = [0.4, 0.6, 0.8, 1.0]     # (or [vary.ice] thickness = [...])
+///
+/// Values are TOML values of the case key's type; each becomes the --set text a user would
+/// type (0.4 -> "0.4", 1.0 -> "1.0", "ft" -> ft, [0.1, 0, 0] -> [0.1,0,0]), so a sweep file
+/// and the equivalent `--vary`/`--set` command line give the same manifest (and resume each
+/// other). Relative paths of path keys (ship.mesh) are made absolute against the sweep
+/// file's folder, as in a case file.
+struct SweepFile {
+  std::filesystem::path case_file;     ///< absolute, normalised
+  std::vector<std::string> overrides;  ///< [set] as "KEY=VALUE", in file order
+  std::vector<SweepAxis> axes;         ///< [vary], in file order
+  int jobs = 0;                        ///< `jobs`; 0: not given
+};
+
+/// True when `file` parses as TOML whose top level has a `case` or `vary` key (neither is a
+/// case key, so no valid case file is mistaken for a sweep file). False for anything else,
+/// unreadable files included (the case loader then reports them).
+bool isSweepFile(const std::filesystem::path& file);
+
+/// Reads and checks a sweep file: unknown or mistyped keys, a missing case, an empty
+/// [vary], and every [set] and [vary] value against the case (loadCase), each error naming
+/// the file, line and key, e.g.
+///   thickness.toml:9:19: vary."ice.thickness"[1] = -0.4: --set ice.thickness=-0.4: ...
+/// Throws InputError (all problems found, one per line).
+SweepFile loadSweepFile(const std::filesystem::path& file);
 
 /// A fresh manifest, every point pending. `case_file` is stored absolute.
 nlohmann::json newManifest(const std::filesystem::path& case_file,
@@ -97,6 +133,13 @@ struct SlurmOptions {
   int cpus_per_task = 1;            ///< --cpus-per-task
   std::string job_name;
 };
+
+/// The Slurm --cpus-per-task, i.e. the threads of every point (each array task runs its
+/// point with SLURM_CPUS_PER_TASK threads): `cpus_per_task` (option) when > 0, else
+/// `threads` (--threads) when > 0, else `solver_threads` (the largest solver.threads of the
+/// points) when > 0, else 1. Throws InputError when --cpus-per-task and --threads are both
+/// given and differ (the task could honour only one).
+int slurmCpusPerTask(int cpus_per_task, int threads, int solver_threads);
 
 /// The job-array script: `#SBATCH --array=0-(N-1)%M`, `--cpus-per-task`, and each task
 /// running `icedem sweep --run-point DIR $SLURM_ARRAY_TASK_ID --threads $SLURM_CPUS_PER_TASK`.

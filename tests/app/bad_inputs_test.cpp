@@ -217,7 +217,7 @@ TEST(BadInputCorpus, HasAtLeastThirtyEntriesWithExistingInputs) {
     names.push_back(e.name);
     const std::string verb = e.command.substr(0, e.command.find(' '));
     EXPECT_TRUE(verb == "run" || verb == "check" || verb == "hull" || verb == "calibrate" ||
-                verb == "bench")
+                verb == "bench" || verb == "sweep")
         << e.name;
     EXPECT_TRUE(e.exit_code == 2 || e.exit_code == 3) << e.name;
     EXPECT_FALSE(e.message.empty()) << e.name;

@@ -1,7 +1,10 @@
 // `icedem sweep` (issue 7): expansion of --vary, up-front validation (exit 2 naming the
-// key), a failing point that does not stop the others, resume after SIGTERM running only
-// the missing points, the Slurm script and one simulated array task, --collect on a
-// partial sweep. Runs use the tiny case of run_test.cpp (well under a second each).
+// key), sweep files (the same expansion as --vary; the shipped paper studies; errors naming
+// file:line and key -- more bad sweep files in tests/bad_inputs), a failing point that does
+// not stop the others, resume after SIGTERM running only the missing points, the Slurm
+// script (--cpus-per-task from the point's threads) and one simulated array task,
+// --collect on a partial sweep. Runs use the tiny case of test_util.hpp (well under a
+// second each).
 #include "sweep.hpp"
 
 #include <fcntl.h>
@@ -14,9 +17,11 @@
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <thread>
 
+#include "case_schema.hpp"
 #include "cli.hpp"
 #include "errors.hpp"
 #include "test_util.hpp"
@@ -179,6 +184,149 @@ TEST(Sweep, InvalidKeyOrValueIsExit2NamingItBeforeAnythingRuns) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --- sweep files -----------------------------------------------------------------------
+
+std::vector<std::pair<std::string, std::vector<std::string>>> axesOf(
+    const std::vector<SweepAxis>& axes) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> out;
+  for (const auto& a : axes) out.emplace_back(a.key, a.values);
+  return out;
+}
+
+TEST(Sweep, SweepFileExpandsLikeTheVaryCommandLine) {
+  ScratchDir dir;
+  const auto case_file = dir.write("tiny.toml", tinyCase());
+  // Axes in file order (not TOML's sorted order), a sub-table axis, floats written as
+  // integers-with-.0, a bare string, vectors; [set] with a string and a number.
+  const auto sweep_file = dir.write("study/fig.toml", R"(# a study
+case = "../tiny.toml"
+jobs = 3
+[set]
+"ship.mesh_units" = "ft"
+"ship.draught" = 0.75
+[vary]
+"ship.speed" = [1.5, 2.0]
+"water.current" = [[0.1, 0, 0], [0.0, 0.0, 0.0]]
+[vary.ice]
+thickness = [0.5, 0.6]
+)");
+  ASSERT_TRUE(isSweepFile(sweep_file));
+  EXPECT_FALSE(isSweepFile(case_file));
+  EXPECT_FALSE(isSweepFile(dir / "no_such.toml"));
+  const SweepFile sf = loadSweepFile(sweep_file);
+  EXPECT_EQ(sf.case_file, fs::absolute(case_file).lexically_normal());
+  EXPECT_EQ(sf.jobs, 3);
+  EXPECT_EQ(sf.overrides, (std::vector<std::string>{"ship.mesh_units=ft", "ship.draught=0.75"}));
+  const std::vector<std::string> vary = {
+      "ship.speed=1.5,2.0", "water.current=[0.1,0,0],[0.0,0.0,0.0]", "ice.thickness=0.5,0.6"};
+  EXPECT_EQ(axesOf(sf.axes), axesOf(parseVarySpecs(vary)));
+  const auto a = expandSweep(sf.axes);
+  const auto b = expandSweep(parseVarySpecs(vary));
+  ASSERT_EQ(a.size(), 8u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].name, b[i].name);
+    EXPECT_EQ(a[i].overrides, b[i].overrides);
+  }
+
+  // Through the CLI: the sweep file and the equivalent command line write the same
+  // manifest (case, --set, axes, points), and either resumes the other's directory.
+  std::vector<std::string> cli = {"sweep", case_file.string(), "--set", "ship.mesh_units=ft",
+                                  "--set", "ship.draught=0.75"};
+  for (const auto& v : vary) cli.insert(cli.end(), {"--vary", v});
+  std::vector<std::string> from_cli = cli;
+  from_cli.insert(from_cli.end(), {"-o", (dir / "a").string(), "--emit", "slurm", "--quiet"});
+  ASSERT_EQ(runCli(from_cli), 0);
+  ASSERT_EQ(runCli({"sweep", sweep_file.string(), "-o", (dir / "b").string(), "--emit", "slurm",
+                    "--quiet"}),
+            0);
+  const json ma = readJson(dir / "a" / "sweep.json");
+  const json mb = readJson(dir / "b" / "sweep.json");
+  for (const char* k : {"case", "base_overrides", "axes", "points"}) EXPECT_EQ(ma[k], mb[k]) << k;
+  EXPECT_EQ(mb["sweep_file"], fs::absolute(sweep_file).lexically_normal().string());
+  ASSERT_EQ(runCli({"sweep", sweep_file.string(), "-o", (dir / "a").string(), "--emit", "slurm",
+                    "--quiet"}),
+            0)
+      << "the sweep file is not the same sweep as its command line";
+  // Default directory: sweeps/<sweep file name> in the current directory.
+  const auto cwd = fs::current_path();
+  fs::current_path(dir.path());
+  const int code = runCli({"sweep", sweep_file.string(), "--emit", "slurm", "--quiet"});
+  fs::current_path(cwd);
+  ASSERT_EQ(code, 0);
+  EXPECT_TRUE(fs::exists(dir / "sweeps/fig/sweep.json"));
+  EXPECT_NE(readText(dir / "sweeps/fig/sweep.slurm").find("--job-name=icedem-fig"),
+            std::string::npos);
+}
+
+TEST(Sweep, ShippedSweepFilesAreThePapersStudies) {
+  // assets/cases/sweeps/: paper Fig. 6 (thickness 0.4-1.0 m at 1.028 m/s) and Fig. 7
+  // (speed 1-3 m/s at 0.6 m), on the demo field and on the full Snow Dragon field.
+  const fs::path cases = fs::path(ICEDEM_SOURCE_DIR) / "assets/cases";
+  struct Study {
+    const char* file;
+    const char* case_name;
+    const char* vary;
+  };
+  for (const Study& st :
+       {Study{"thickness_demo", "demo", "ice.thickness=0.4,0.6,0.8,1.0"},
+        Study{"speed_demo", "demo", "ship.speed=1.0,2.0,3.0"},
+        Study{"thickness_snow_dragon", "snow_dragon", "ice.thickness=0.4,0.6,0.8,1.0"},
+        Study{"speed_snow_dragon", "snow_dragon", "ship.speed=1.0,1.5,2.0,2.5,3.0"}}) {
+    SCOPED_TRACE(st.file);
+    const SweepFile sf = loadSweepFile(cases / "sweeps" / (std::string(st.file) + ".toml"));
+    EXPECT_EQ(sf.case_file, (cases / (std::string(st.case_name) + ".toml")).lexically_normal());
+    EXPECT_TRUE(sf.overrides.empty());
+    EXPECT_EQ(axesOf(sf.axes), axesOf(parseVarySpecs({st.vary})));
+    // The fixed parameter of each study is the paper's, from the case itself.
+    const CaseConfig c = loadCase(sf.case_file, {});
+    if (std::string(st.vary).starts_with("ice.thickness")) {
+      EXPECT_DOUBLE_EQ(c.ship.speed, 1.028);
+    } else {
+      EXPECT_DOUBLE_EQ(c.ice.thickness, 0.6);
+    }
+  }
+}
+
+TEST(Sweep, SweepFileErrorsNameFileLineAndKey) {
+  ScratchDir dir;
+  dir.write("tiny.toml", tinyCase());
+  const auto expectError = [&](const std::string& text, const std::vector<std::string>& parts) {
+    const auto f = dir.write("bad.toml", text);
+    try {
+      (void)loadSweepFile(f);
+      ADD_FAILURE() << "no error for:\n" << text;
+    } catch (const InputError& e) {
+      for (const auto& part : parts) {
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+            << "missing \"" << part << "\" in:\n"
+            << e.what();
+      }
+    }
+  };
+  const std::string head = "case = \"tiny.toml\"\n";
+  // All problems together, each with its line.
+  expectError("cas = \"tiny.toml\"\njobs = -1\n[vary]\n\"ice.thickness\" = 0.5\n",
+              {"bad.toml:1:1: unknown key 'cas'", "bad.toml: missing key 'case'",
+               "bad.toml:2:8: jobs = -1: expected an integer",
+               "bad.toml:4:19: vary.\"ice.thickness\" = 0.5: expected a non-empty array"});
+  expectError(
+      head + "[vary]\n\"ice.thickness\" = [0.5, 0.6, -1.0]\n",
+      {"bad.toml:3:30: vary.\"ice.thickness\"[2]: --set ice.thickness=-1.0", "out of range"});
+  expectError(head + "[vary]\n\"ice.thikness\" = [0.5, 0.6]\n",
+              {"bad.toml:3:19: vary.\"ice.thikness\"[0]", "did you mean 'ice.thickness'"});
+  expectError(head + "[set]\n\"ship.speed\" = \"fast\"\n[vary]\n\"ice.thickness\" = [0.5]\n",
+              {"bad.toml:3:16: set.\"ship.speed\"", "expected number > 0 (m/s), got a string"});
+  expectError(head + "[vary]\n\"ship.mesh\" = [\"no_such_hull.obj\"]\n",
+              {"bad.toml:3:16: vary.\"ship.mesh\"[0]", "file not found",
+               (dir / "no_such_hull.obj").string()});
+  expectError(head + "[vary]\n", {"bad.toml:2:1: [vary] is empty"});
+  // Through the CLI: exit 2, nothing written.
+  const auto f = dir.write("bad.toml", head + "[vary]\n\"ice.thickness\" = [0.5, -0.6]\n");
+  EXPECT_EQ(runCli({"sweep", f.string(), "-o", (dir / "sw").string(), "--quiet"}), 2);
+  EXPECT_FALSE(fs::exists(dir / "sw"));
+}
+
 // --- local runs ------------------------------------------------------------------------
 
 TEST(Sweep, FailedPointIsReportedAndTheOthersComplete) {
@@ -330,14 +478,15 @@ TEST(Sweep, SlurmScriptAndOneArrayTaskThenCollect) {
   const auto out = dir / "sw";
   ASSERT_EQ(icedem({"sweep", case_file.string(), "--vary", "ice.thickness=0.5,0.6,0.7", "--vary",
                     "ship.speed=1.5,2", "-o", out.string(), "--emit", "slurm", "--max-parallel",
-                    "2", "--cpus-per-task", "4"},
+                    "2", "--threads", "2"},
                    dir / "emit.txt"),
             0)
       << readText(dir / "emit.txt");
   const std::string script = readText(out / "sweep.slurm");
   EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
   EXPECT_NE(script.find("#SBATCH --array=0-5%2\n"), std::string::npos) << script;
-  EXPECT_NE(script.find("#SBATCH --cpus-per-task=4\n"), std::string::npos) << script;
+  // The point's thread count (--threads) is the array task's CPUs.
+  EXPECT_NE(script.find("#SBATCH --cpus-per-task=2\n"), std::string::npos) << script;
   EXPECT_NE(script.find("SLURM_ARRAY_TASK_ID"), std::string::npos) << script;
   EXPECT_NE(script.find("SLURM_CPUS_PER_TASK"), std::string::npos) << script;
   EXPECT_NE(script.find(std::string("'") + ICEDEM_BINARY + "' sweep --run-point '" +
@@ -352,7 +501,7 @@ TEST(Sweep, SlurmScriptAndOneArrayTaskThenCollect) {
   // A simulated array task: the script itself, as Slurm would start task 3.
   {
     const auto log = dir / "task.txt";
-    const std::string cmd = "SLURM_ARRAY_TASK_ID=3 SLURM_CPUS_PER_TASK=1 bash '" +
+    const std::string cmd = "SLURM_ARRAY_TASK_ID=3 SLURM_CPUS_PER_TASK=2 bash '" +
                             (out / "sweep.slurm").string() + "' > '" + log.string() + "' 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << readText(log);
   }
@@ -362,7 +511,7 @@ TEST(Sweep, SlurmScriptAndOneArrayTaskThenCollect) {
   }
   const auto pd3 = out / "points" / m["points"][3]["name"].get<std::string>();
   EXPECT_EQ(readJson(pd3 / "point.json")["status"], "done");
-  EXPECT_EQ(readJson(pd3 / "summary.json")["threads"], 1);
+  EXPECT_EQ(readJson(pd3 / "summary.json")["threads"], 2);  // SLURM_CPUS_PER_TASK
   EXPECT_EQ(m["points"][3]["name"], "ice.thickness=0.6_ship.speed=2");
 
   // --collect on the partial sweep: one done row with numbers, five pending without.
@@ -388,6 +537,44 @@ TEST(Sweep, SlurmScriptAndOneArrayTaskThenCollect) {
 
   // --collect of a directory without a manifest is bad input.
   EXPECT_EQ(runCli({"sweep", "--collect", (dir / "nothing").string(), "--quiet"}), 2);
+}
+
+TEST(Sweep, SlurmCpusPerTaskIsThePointsThreadCount) {
+  // --cpus-per-task, else --threads, else the largest solver.threads of the points, else 1.
+  EXPECT_EQ(slurmCpusPerTask(0, 0, 0), 1);
+  EXPECT_EQ(slurmCpusPerTask(0, 0, 6), 6);
+  EXPECT_EQ(slurmCpusPerTask(0, 3, 6), 3);
+  EXPECT_EQ(slurmCpusPerTask(4, 0, 6), 4);
+  EXPECT_EQ(slurmCpusPerTask(4, 4, 6), 4);
+  EXPECT_THROW(slurmCpusPerTask(4, 2, 0), InputError);
+
+  ScratchDir dir;
+  const auto case_file = dir.write("tiny.toml", tinyCase());
+  const auto cpus = [&](std::vector<std::string> extra) -> std::string {
+    const auto out = dir / ("sw" + std::to_string(std::random_device{}()));
+    std::vector<std::string> args = {
+        "sweep",  case_file.string(), "--vary", "ice.thickness=0.5,0.6",
+        "-o",     out.string(),       "--emit", "slurm",
+        "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    if (runCli(args) != 0) return "exit != 0";
+    const std::string script = readText(out / "sweep.slurm");
+    const auto p = script.find("#SBATCH --cpus-per-task=");
+    return p == std::string::npos ? "none" : script.substr(p + 24, script.find('\n', p) - p - 24);
+  };
+  EXPECT_EQ(cpus({}), "1");
+  EXPECT_EQ(cpus({"--threads", "3"}), "3");
+  EXPECT_EQ(cpus({"--cpus-per-task", "5"}), "5");
+  EXPECT_EQ(cpus({"--set", "solver.threads=6"}), "6");
+  EXPECT_EQ(cpus({"--set", "solver.threads=6", "--threads", "2"}), "2");
+  // A varied solver.threads: the largest, so that no point has fewer CPUs than it asks for.
+  EXPECT_EQ(cpus({"--vary", "solver.threads=2,8"}), "8");
+  // Disagreeing options: exit 2 before anything is written.
+  const auto out = dir / "conflict";
+  EXPECT_EQ(runCli({"sweep", case_file.string(), "--vary", "ice.thickness=0.5", "-o", out.string(),
+                    "--emit", "slurm", "--cpus-per-task", "2", "--threads", "4", "--quiet"}),
+            2);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Sweep, ADifferentSweepInTheSameDirectoryIsRefused) {
