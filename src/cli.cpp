@@ -170,7 +170,7 @@ CLI::Validator integerAtLeast(long low) {
         if (ok) return {};
         return fmt::format("expected an integer >= {}, got '{}'", low, s);
       },
-      fmt::format("INT >= {}", low));
+      fmt::format(">= {}", low));
 }
 
 std::vector<std::string> commandNames() {

@@ -592,7 +592,8 @@ void registerSweepCommand(CLI::App& app, GlobalOptions& globals) {
                   "Points run at the same time (threads split; default: the sweep file's jobs, "
                   "else 1)")
       ->check(integerAtLeast(1));
-  cmd->add_option("-o,--output", args->output_dir, "Sweep directory (default sweeps/<case name>)");
+  cmd->add_option("-o,--output", args->output_dir,
+                  "Sweep directory (default sweeps/<case or sweep file name>)");
   cmd->add_option("--emit", args->emit, "Write a cluster script instead of running: slurm");
   cmd->add_option("--max-parallel", args->max_parallel, "Slurm: at most M array tasks at once (%M)")
       ->check(integerAtLeast(1));
