@@ -210,7 +210,7 @@ def main():
         "# Time-step budget check (scripts/validate_timestep.py)",
         "",
         f"Case `{result['case']}` with `ice.size_jitter = {a.jitter}`; {version}; "
-        f"{a.threads} thread(s) per run; {result['date']}.",
+        f"{a.threads} thread(s) per run; {result['machine']}; {result['date']}.",
         "Steady window as in the case (default: stem one bow length into the ice until one bow "
         "length before the far edge). R = steady mean resistance (-F_x).",
         "",
