@@ -96,7 +96,8 @@ void expectSameResults(const fs::path& a, const fs::path& b) {
   std::ifstream sa(a / "summary.json"), sb(b / "summary.json");
   nlohmann::json ja = nlohmann::json::parse(sa), jb = nlohmann::json::parse(sb);
   for (auto* j : {&ja, &jb}) {  // wall-clock and location fields
-    for (const char* k : {"wall_seconds", "particle_steps_per_second", "output_dir", "threads"})
+    for (const char* k :
+         {"wall_seconds", "particle_steps_per_second", "output_seconds", "output_dir", "threads"})
       j->erase(k);
   }
   EXPECT_EQ(ja.dump(), jb.dump());
@@ -334,8 +335,9 @@ TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
   const auto before = fs::last_write_time(dir / "run" / "results.h5");
   const auto log = dir / "bench.json";
   {
-    std::vector<std::string> args = {ICEDEM_BINARY, "bench", "--from", (dir / "run").string(),
-                                     "--steps", "50", "--warmup", "0", "--json"};
+    std::vector<std::string> args = {ICEDEM_BINARY, "bench", "--from",   (dir / "run").string(),
+                                     "--steps",     "50",    "--warmup", "0",
+                                     "--json"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
