@@ -7,6 +7,7 @@ option(ICEDEM_NATIVE "Tune for this machine's CPU (-march=native); off for porta
 option(ICEDEM_WERROR "Treat compiler warnings as errors" OFF)
 option(ICEDEM_BUILD_TESTS "Build the GoogleTest suites (default: when top level)" ${PROJECT_IS_TOP_LEVEL})
 option(ICEDEM_BUILD_BENCH "Build the Google Benchmark micro-benchmarks (default: when top level)" ${PROJECT_IS_TOP_LEVEL})
+option(ICEDEM_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; docs/fuzzing.md)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -41,6 +42,20 @@ if(ICEDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(ICEDEM_BUILD_FUZZ)
+  # Everything is instrumented for coverage (fuzzer-no-link); only fuzz/ links libFuzzer.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ICEDEM_BUILD_FUZZ=ON needs clang (libFuzzer), got "
+                        "${CMAKE_C_COMPILER_ID}/${CMAKE_CXX_COMPILER_ID}; configure a separate build "
+                        "dir with CC=clang CXX=clang++ (scripts/fuzz.sh does)")
+  endif()
+  if(ICEDEM_SANITIZE)
+    message(FATAL_ERROR "ICEDEM_BUILD_FUZZ=ON already adds ASan+UBSan; leave ICEDEM_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(ice)
 add_subdirectory(ship)
@@ -54,6 +69,9 @@ if(ICEDEM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(ICEDEM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(ICEDEM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   find_package(benchmark REQUIRED)
