@@ -633,6 +633,15 @@ std::string nodeText(const toml::node& n) {
   return t;
 }
 
+/// A TOML number (n.is_number()) as a double: floats as they are, integers rounded to the
+/// nearest double. toml++'s value<double>() returns nothing for an integer beyond 2^53 (e.g.
+/// 9223372036854775807), which made `time.step = <huge integer>` end in "bad optional access"
+/// (exit 1; found by fuzz/fuzz_case); the range check then judges the rounded value.
+double numberValue(const toml::node& n) {
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  return n.as_floating_point()->get();
+}
+
 std::string whereOf(const toml::source_region& r, const std::string& file) {
   if (r.begin.line == 0) return file;
   return fmt::format("{}:{}:{}", file, r.begin.line, r.begin.column);
@@ -779,7 +788,7 @@ class Resolver {
     switch (e.key.type) {
       case KeyType::Real: {
         if (!n.is_number()) return fail(wrong);
-        const double x = n.value<double>().value();
+        const double x = numberValue(n);
         if (!std::isfinite(x)) return fail(expectedText(e) + ", got a non-finite value");
         if (!e.range.contains(x)) return fail("out of range, " + expectedText(e));
         return Value(x);
@@ -868,7 +877,7 @@ class Resolver {
               ok = false;
               break;
             }
-            xs.push_back(x.value<double>().value());
+            xs.push_back(numberValue(x));
           }
         } else if (g.from_set && n.is_string()) {
           std::string item;

@@ -312,6 +312,19 @@ TEST(CasePaths, MeshRelativeToCaseFolderAndSetRelativeToCwd) {
   EXPECT_TRUE(c.ship.mesh.is_absolute());
 }
 
+/// Integers for real keys beyond 2^53 (not exactly a double) are rounded to the nearest double,
+/// in scalars and vectors; they once ended in "bad optional access" (exit 1, fuzz/fuzz_case).
+TEST(CaseNumbers, HugeIntegersForRealKeysRoundToTheNearestDouble) {
+  ScratchDir dir;
+  const CaseConfig c = loadMinimal(
+      dir, "[time]\nstep = 9223372036854775807\n[water]\ncurrent = [9007199254740993, 1, 0]\n");
+  ASSERT_TRUE(c.time.step.has_value());
+  EXPECT_EQ(*c.time.step, 9223372036854775808.0);  // 2^63, the nearest double to 2^63 - 1
+  EXPECT_EQ(c.ice.water.current, Eigen::Vector3d(9007199254740992.0, 1.0, 0.0));  // 2^53
+  EXPECT_EQ(loadMinimal(dir, "", {"time.step=9223372036854775807"}).time.step,
+            9223372036854775808.0);
+}
+
 // ---- resolved case ----
 
 TEST(CaseResolved, RoundTripsToTheSameCase) {
