@@ -34,6 +34,11 @@ constexpr double kMinPlausibleSize = 0.1;
 constexpr double kWeldTolerance = 1e-9;
 /// Triangles with |cross| below this fraction of diagonal^2 have zero area.
 constexpr double kDegenerateArea = 1e-14;
+/// A closed piece whose volume / area (its mean thickness) is below this fraction of the
+/// bounding-box diagonal encloses no volume: a flat, double-sided surface. 1e-6 is ~16 float32
+/// rounding steps (assimp stores float32), so a flat mesh read from a file is caught, while a
+/// 1 mm plate on a 160 m hull (6e-6) is kept.
+constexpr double kFlatThickness = 1e-6;
 
 std::string fmtNumber(double v) {
   std::ostringstream s;
@@ -159,6 +164,17 @@ std::unordered_map<std::uint64_t, std::vector<EdgeUse>> edgeUses(const TriangleM
 
 void flip(Triangle& t) {
   std::swap(t[1], t[2]);
+}
+
+double areaOf(const TriangleMesh& mesh, const std::vector<std::uint32_t>& tris) {
+  double a2 = 0.0;
+  for (auto t : tris) {
+    const auto& tr = mesh.triangles[t];
+    a2 += (mesh.vertices[tr[1]] - mesh.vertices[tr[0]])
+              .cross(mesh.vertices[tr[2]] - mesh.vertices[tr[0]])
+              .norm();
+  }
+  return 0.5 * a2;
 }
 
 double signedVolumeOf(const TriangleMesh& mesh, const std::vector<std::uint32_t>& tris) {
@@ -484,7 +500,16 @@ LoadedHull prepareHull(TriangleMesh mesh, const MeshOptions& options,
           ++report.flipped_triangles;
         }
       }
-      if (signedVolumeOf(mesh, members) < 0.0) {
+      const double volume = signedVolumeOf(mesh, members);
+      const double area = areaOf(mesh, members);
+      if (!(std::abs(volume) > kFlatThickness * diag * area))
+        throw MeshError(src + ": closed piece " + std::to_string(ncomp + 1) + " (" +
+                            std::to_string(members.size()) + " triangles, " + fmtNumber(area) +
+                            " m^2) encloses no volume (" + fmtNumber(volume) +
+                            " m^3): a flat, double-sided surface is not a hull; export the hull "
+                            "as a closed solid",
+                        report);
+      if (volume < 0.0) {
         for (auto t : members) flip(mesh.triangles[t]);
         report.inverted = true;
       }

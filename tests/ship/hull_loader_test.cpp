@@ -318,6 +318,30 @@ TEST(HullLoader, ForwardAxisNegativeTurnsTheHull) {
   EXPECT_FALSE(h.report.inverted);
 }
 
+// A closed but flat (zero-volume) surface is refused instead of giving NaN particulars; a
+// thin but solid box is kept (kFlatThickness = 1e-6 of the diagonal, fuzz/fuzz_mesh.cpp).
+TEST(HullLoader, FlatClosedSurfaceRefused) {
+  TriangleMesh flat;  // a tetrahedron squashed into the plane x = 0: closed, volume 0
+  flat.vertices = {{0, 0, 0}, {0, 4, 0}, {0, 0, 3}, {0, 1, 1}};
+  flat.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  MeshOptions opt;
+  opt.draught = 1.0;
+  try {
+    prepareHull(flat, opt, "flat.obj");
+    FAIL() << "flat surface accepted";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("flat.obj: closed piece 1 (4 triangles, 12 m^2) "
+                                         "encloses no volume"),
+              std::string::npos)
+        << e.what();
+  }
+  opt.draught = 5e-10;
+  EXPECT_THROW(prepareHull(testing::boxBarge(10.0, 4.0, 1e-9), opt, "sheet"), MeshError);
+  opt.draught = 0.005;
+  const LoadedHull thin = prepareHull(testing::boxBarge(10.0, 4.0, 0.01), opt, "plate");
+  EXPECT_NEAR(signedVolume(thin.mesh), 10.0 * 4.0 * 0.01, 1e-12);
+}
+
 }  // namespace
 }  // namespace icedem::ship
 
