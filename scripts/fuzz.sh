@@ -10,7 +10,9 @@
 # Logs:      fuzz/logs/<target>-<UTC time>.log
 # Environment: FUZZ_NICE (default 15), FUZZ_JOBS (build parallelism, default 2),
 #              FUZZ_TIMEOUT (s per input before it counts as a hang, default 1),
-#              FUZZ_RSS_MB (memory limit per process, default 2048).
+#              FUZZ_RSS_MB (memory limit per process, default 2048),
+#              FUZZ_KEEP_GOING=1 (run on after a finding: libFuzzer -fork=1 -ignore_crashes=1
+#              -ignore_timeouts=1 -ignore_ooms=1; every finding is still written to crashes/).
 # Reproduce a finding: build/fuzz/fuzz/fuzz_<target> fuzz/crashes/<target>/crash-...
 # Exit code: 0 when no target found anything, 1 when one did, 2 on bad usage.
 set -euo pipefail
@@ -59,6 +61,10 @@ max_len() {
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 mkdir -p "$root/fuzz/logs"
+keep_going=()
+if [[ "${FUZZ_KEEP_GOING:-0}" == 1 ]]; then
+  keep_going=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+fi
 found=0
 for t in "${targets[@]}"; do
   corpus="$root/fuzz/corpus/$t"
@@ -73,9 +79,10 @@ for t in "${targets[@]}"; do
   nice -n "$nice_level" "$build/fuzz/fuzz_$t" "$corpus" \
     -dict="$root/fuzz/dict/${t#mesh_}.dict" -artifact_prefix="$crashes/" \
     -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-1}" -rss_limit_mb="${FUZZ_RSS_MB:-2048}" \
-    -max_len="$(max_len "$t")" -print_final_stats=1 "$@" >"$log" 2>&1 || rc=$?
+    -max_len="$(max_len "$t")" -print_final_stats=1 "${keep_going[@]}" "$@" >"$log" 2>&1 || rc=$?
   after=$(find "$crashes" -type f | wc -l)
   grep -E "^(stat::|Done|INFO: Seed)|ERROR:|SUMMARY:" "$log" | tail -n 12 || true
+  grep -E "^#[0-9]+:" "$log" | tail -n 1 || true  # -fork: the last status line (runs, coverage)
   if ((rc != 0 || after > before)); then
     echo "fuzz.sh: $t FOUND a problem (exit $rc); see $log and $crashes" >&2
     found=1
