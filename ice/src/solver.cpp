@@ -41,11 +41,24 @@ struct PhaseTimer {
   ~PhaseTimer() { acc += now() - start; }
 };
 
+/// Runs body(list[k]) for k in [0, list.size()) like parallelFor (sleeping: the compact
+/// lists of awake particles and active pairs). The body is the same as over all items, so
+/// an item's result does not depend on whether it is reached through a list.
+template <class Body>
+void parallelForList(const std::vector<std::uint32_t>& list, int threads, std::int64_t min_items,
+                     Body&& body) {
+  const std::uint32_t* ids = list.data();
+  parallelFor(static_cast<std::int64_t>(list.size()), threads, min_items,
+              [&](std::int64_t k) { body(static_cast<std::int64_t>(ids[k])); });
+}
+
 /// Builds the particle -> pair incidence CSR for pairs [P]; order: for each particle, all
-/// pairs in ascending pair id (deterministic; identical for any thread count).
+/// pairs in ascending pair id (deterministic; identical for any thread count). `cursor` is
+/// scratch (capacity kept: no allocation once grown).
 template <class PairAt>
 void buildIncidence(std::uint32_t n, std::uint32_t count, PairAt pair_at,
-                    std::vector<std::uint32_t>& offset, std::vector<std::uint32_t>& entries) {
+                    std::vector<std::uint32_t>& offset, std::vector<std::uint32_t>& entries,
+                    std::vector<std::uint32_t>& cursor) {
   offset.assign(n + 1, 0);
   for (std::uint32_t p = 0; p < count; ++p) {
     const auto [i, j] = pair_at(p);
@@ -54,7 +67,7 @@ void buildIncidence(std::uint32_t n, std::uint32_t count, PairAt pair_at,
   }
   for (std::uint32_t k = 0; k < n; ++k) offset[k + 1] += offset[k];
   entries.resize(offset[n]);
-  std::vector<std::uint32_t> cursor(offset.begin(), offset.end() - 1);
+  cursor.assign(offset.begin(), offset.end() - 1);
   for (std::uint32_t p = 0; p < count; ++p) {
     const auto [i, j] = pair_at(p);
     entries[cursor[i]++] = p;
@@ -139,6 +152,10 @@ void IceSolver::initialise(Scene scene) {
     if (model_.flags[i] & kBoundary) boundary_ids_.push_back(i);
   buildBonds(std::move(scene.bonds));
   setThreads(0);
+  sleep_.awake.assign(n, 1);
+  sleep_.quiet_time.assign(n, 0.0);
+  sleep_.moving.assign(n, 0);
+  awake_count_ = n;
   rebuildContacts();
 }
 
@@ -213,7 +230,7 @@ void IceSolver::buildBonds(std::vector<std::array<std::uint32_t, 2>> pairs) {
   bond_torque_i_.assign(m, Vec3::Zero());
   bond_torque_j_.assign(m, Vec3::Zero());
   buildIncidence(
-      n, m, [&](std::uint32_t k) { return b.pairs[k]; }, bond_inc_offset_, bond_inc_);
+      n, m, [&](std::uint32_t k) { return b.pairs[k]; }, bond_inc_offset_, bond_inc_, inc_cursor_);
 }
 
 std::uint32_t IceSolver::intactBondCount() const {
@@ -296,11 +313,245 @@ void IceSolver::rebuildContacts() {
   });
   buildIncidence(
       n, count, [&](std::uint32_t k) { return contacts_.pairs[k]; }, contact_inc_offset_,
-      contact_inc_);
+      contact_inc_, inc_cursor_);
+  if (sleep_params_.enabled) lists_dirty_ = true;  // pair ids changed
+}
+
+// ---------------------------------------------------------------------------------------
+// Sleeping ice (solver.hpp header).
+
+void IceSolver::setSleeping(const SleepParams& p) {
+  const std::uint32_t n = model_.size();
+  SleepParams r = p;
+  sleep_.awake.assign(n, 1);
+  sleep_.quiet_time.assign(n, 0.0);
+  sleep_.moving.assign(n, 0);
+  awake_count_ = n;
+  lists_dirty_ = true;
+  if (!p.enabled || n == 0) {
+    sleep_params_ = r;
+    return;
+  }
+  auto fail = [](const char* field, double value, const char* why) {
+    std::ostringstream os;
+    os << "sleeping ice: " << field << " = " << value << ": " << why;
+    throw std::invalid_argument(os.str());
+  };
+  double m_mean = 0.0, r_mean = 0.0, r_max = 0.0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    m_mean += model_.mass[i];
+    r_mean += model_.radius[i];
+    r_max = std::max(r_max, model_.radius[i]);
+  }
+  m_mean /= n;
+  r_mean /= n;
+  const double g = params_.gravity;
+  const bool floating = params_.water.enabled && g > 0.0;
+  const double rho_w = params_.water.density;
+  if (std::isnan(r.speed)) {
+    if (!(g > 0.0)) fail("speed", r.speed, "cannot be derived without gravity; set it");
+    r.speed = g * std::sqrt(m_mean / params_.contact.normal_stiffness);  // v_s = g √(m̄/K_n)
+  }
+  if (!(r.speed > 0.0)) fail("speed", r.speed, "must be > 0 m/s");
+  if (std::isnan(r.angular_speed)) r.angular_speed = r.speed / r_mean;  // ω_s = v_s / r̄
+  if (!(r.angular_speed > 0.0)) fail("angular_speed", r.angular_speed, "must be > 0 rad/s");
+  if (std::isnan(r.quiet_time)) {
+    if (!floating)
+      fail("quiet_time", r.quiet_time, "cannot be derived without water and gravity; set it");
+    // Heave period of a floating sphere: 2π √(m̄ / (ρ_w g π r̄²)).
+    r.quiet_time = 2.0 * law::kPi * std::sqrt(m_mean / (rho_w * g * law::kPi * r_mean * r_mean));
+  }
+  if (!(r.quiet_time > 0.0)) fail("quiet_time", r.quiet_time, "must be > 0 s");
+  if (std::isnan(r.wake_distance)) {
+    r.wake_distance = 0.0;
+    const std::uint32_t m = bond_model_.size();
+    if (floating && m > 0) {
+      // E_b = k̄_n (r_i + r_j), averaged; ℓ = (E_b H³ / (12 (1 - ν²) ρ_w g))^¼, ν = 0.3.
+      double e_b = 0.0;
+      for (std::uint32_t k = 0; k < m; ++k) {
+        const auto [i, j] = bond_model_.pairs[k];
+        e_b += bond_model_.normal_stiffness[k] / bond_model_.area[k] *
+               (model_.radius[i] + model_.radius[j]);
+      }
+      e_b /= m;
+      const double h = params_.thickness;
+      const double ell = std::pow(e_b * h * h * h / (12.0 * (1.0 - 0.09) * rho_w * g), 0.25);
+      r.wake_distance = law::kPi * ell;
+    }
+  }
+  if (!(r.wake_distance >= 0.0)) fail("wake_distance", r.wake_distance, "must be >= 0 m");
+  r.wake_distance = std::max(r.wake_distance, 2.0 * r_max + skin_);  // hull candidate margin
+  if (r.check_interval < 1) fail("check_interval", r.check_interval, "must be >= 1 step");
+  sleep_params_ = r;
+  // Capacity for the compact lists: no allocation in the step (the contact lists grow only
+  // when the Verlet list exceeds every earlier size, in rebuildActiveLists).
+  awake_ids_.reserve(n);
+  active_bonds_.reserve(bond_model_.size());
+  frontier_bonds_.reserve(bond_model_.size());
+  active_contacts_.reserve(contacts_.pairs.capacity());
+  frontier_contacts_.reserve(contacts_.pairs.capacity());
+}
+
+void IceSolver::restoreSleepState(const SleepState& s) {
+  const std::uint32_t n = model_.size();
+  if (s.awake.size() != n || s.quiet_time.size() != n || s.moving.size() != n) {
+    std::ostringstream os;
+    os << "sleep state: awake/quiet_time/moving have " << s.awake.size() << "/"
+       << s.quiet_time.size() << "/" << s.moving.size() << " entries, the sheet has " << n
+       << " particles";
+    throw std::invalid_argument(os.str());
+  }
+  sleep_ = s;
+  awake_count_ = 0;
+  for (const std::uint8_t a : sleep_.awake) awake_count_ += a ? 1 : 0;
+  lists_dirty_ = true;
+}
+
+double IceSolver::meanAwakeFraction() const {
+  if (sleep_.steps == 0 || model_.size() == 0) return 1.0;
+  return static_cast<double>(sleep_.awake_particle_steps) /
+         (static_cast<double>(sleep_.steps) * model_.size());
+}
+
+bool IceSolver::inWakeRegion(const Vec3& x) const {
+  const double d = sleep_params_.wake_distance;
+  return (wake_box_.lo.array() <= wake_box_.hi.array()).all() &&
+         (x.array() >= wake_box_.lo.array() - d).all() &&
+         (x.array() <= wake_box_.hi.array() + d).all();
+}
+
+void IceSolver::wake(std::uint32_t i) {
+  std::uint8_t& a = sleep_.awake[i];
+  if (a) return;
+  a = 1;
+  sleep_.quiet_time[i] = 0.0;
+  sleep_.moving[i] = 0;
+  // Asleep: v, ω and the predicted velocities are zero; forces were never gathered. Clear
+  // anything an external module may have added meanwhile.
+  state_.force[i].setZero();
+  state_.torque[i].setZero();
+  ++sleep_.wakes;
+  ++awake_count_;
+  lists_dirty_ = true;
+}
+
+// Wake/sleep decisions at the start of a step (positions x_n, half-step velocities
+// v_{n-1/2}), serial in index order: deterministic and independent of the thread count.
+void IceSolver::updateSleep() {
+  const SleepParams& sp = sleep_params_;
+  const Vec3* x = state_.position.data();
+  Vec3* v = state_.velocity.data();
+  Vec3* w = state_.angular_velocity.data();
+  const double* rad = model_.radius.data();
+  std::uint8_t* awake = sleep_.awake.data();
+  const double vw2 = 4.0 * sp.speed * sp.speed;  // wake above 2 v_s, 2 ω_s (hysteresis)
+  const double ww2 = 4.0 * sp.angular_speed * sp.angular_speed;
+  auto fast = [&](std::uint32_t a) { return v[a].squaredNorm() > vw2 || w[a].squaredNorm() > ww2; };
+
+  // 1. Every step: the frontier (pairs with exactly one awake end at the last list build;
+  //    the awake set has not changed since). Waking is idempotent, a woken sphere has
+  //    v = ω = 0, so waking during the scan is the same as waking after it.
+  const std::uint8_t* intact = bond_state_.intact.data();
+  for (const std::uint32_t b : frontier_bonds_) {
+    if (!intact[b]) continue;
+    const auto [i, j] = bond_model_.pairs[b];
+    if (awake[i] && awake[j]) continue;
+    const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
+    if (fast(other)) wake(sleeper);
+  }
+  const double* overlap = contacts_.overlap.data();
+  for (const std::uint32_t p : frontier_contacts_) {
+    const auto [i, j] = contacts_.pairs[p];
+    if (awake[i] && awake[j]) continue;
+    const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
+    if (fast(other)) {
+      wake(sleeper);
+      continue;
+    }
+    // A new contact: touching now, apart at the last contact update (overlap of step n-1).
+    const double sum_r = rad[i] + rad[j];
+    if (overlap[p] == 0.0 && (x[j] - x[i]).squaredNorm() < sum_r * sum_r) wake(sleeper);
+  }
+
+  // 2. Every K steps: quiet timers, falling asleep, the wake region.
+  sleep_.time_since_check += dt_prev_;
+  if (++sleep_.steps_since_check < static_cast<std::uint32_t>(sp.check_interval)) return;
+  const double elapsed = sleep_.time_since_check;
+  sleep_.steps_since_check = 0;
+  sleep_.time_since_check = 0.0;
+  const std::uint32_t n = model_.size();
+  const std::uint8_t* flags = model_.flags.data();
+  double* quiet = sleep_.quiet_time.data();
+  std::uint8_t* moving = sleep_.moving.data();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const bool near_ship = inWakeRegion(x[i]);
+    if (!awake[i]) {
+      if (near_ship) wake(i);
+      continue;
+    }
+    if (moving[i] || near_ship || (flags[i] & kFixed)) {
+      quiet[i] = 0.0;
+    } else {
+      quiet[i] += elapsed;
+    }
+    moving[i] = 0;
+    if (quiet[i] < sp.quiet_time) continue;
+    awake[i] = 0;  // asleep: frozen where it is
+    v[i].setZero();
+    w[i].setZero();
+    damp_velocity_[i].setZero();
+    damp_angular_velocity_[i].setZero();
+    state_.force[i].setZero();
+    state_.torque[i].setZero();
+    ++sleep_.sleeps;
+    --awake_count_;
+    lists_dirty_ = true;
+  }
+}
+
+void IceSolver::rebuildActiveLists() {
+  const std::uint8_t* awake = sleep_.awake.data();
+  const std::uint32_t n = model_.size();
+  awake_ids_.clear();
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (awake[i]) awake_ids_.push_back(i);
+  active_bonds_.clear();
+  frontier_bonds_.clear();
+  const std::uint8_t* intact = bond_state_.intact.data();
+  const std::uint32_t m = bond_model_.size();
+  for (std::uint32_t b = 0; b < m; ++b) {
+    if (!intact[b]) continue;
+    const auto [i, j] = bond_model_.pairs[b];
+    const int ends = awake[i] + awake[j];
+    if (ends > 0) active_bonds_.push_back(b);
+    if (ends == 1) frontier_bonds_.push_back(b);
+  }
+  active_contacts_.clear();
+  frontier_contacts_.clear();
+  const auto count = static_cast<std::uint32_t>(contacts_.pairs.size());
+  if (active_contacts_.capacity() < count) {  // the Verlet list grew past every earlier size
+    active_contacts_.reserve(count + count / 4);
+    frontier_contacts_.reserve(count + count / 4);
+  }
+  for (std::uint32_t p = 0; p < count; ++p) {
+    const auto [i, j] = contacts_.pairs[p];
+    const int ends = awake[i] + awake[j];
+    if (ends > 0) active_contacts_.push_back(p);
+    if (ends == 1) frontier_contacts_.push_back(p);
+  }
+  lists_dirty_ = false;
 }
 
 void IceSolver::beginStep() {
   PhaseTimer t{times_.neighbours};
+  const bool sleeping = sleep_params_.enabled;
+  if (sleeping) {
+    if (lists_dirty_) rebuildActiveLists();  // after setSleeping / restoreSleepState
+    updateSleep();
+    if (lists_dirty_) rebuildActiveLists();
+  }
+  ++sleep_.steps;
+  sleep_.awake_particle_steps += awake_count_;
   // Predicted full-step velocities for the dashpots and the drag (solver.hpp header):
   // v_n ≈ v_{n-1/2} + F_{n-1} dt/(2m), read from the forces of the last step before
   // they are zeroed. Prescribed (kFixed) particles keep their given velocities; held
@@ -335,13 +586,23 @@ void IceSolver::beginStep() {
     return have_list && (x[i] - built[i]).squaredNorm() > limit2;
   };
   int moved = 0;
-  if (threads_ <= 1 || n <= parallel_min_) {
+  if (sleeping) {  // the awake particles only (asleep: v = ω = F = 0, x where it was)
+    const std::uint32_t* ids = awake_ids_.data();
+    const auto na = static_cast<std::int64_t>(awake_ids_.size());
+    if (threads_ <= 1 || na <= parallel_min_) {
+      for (std::int64_t k = 0; k < na; ++k) moved |= body(ids[k]);
+    } else {
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(| : moved)
+      for (std::int64_t k = 0; k < na; ++k) moved |= body(ids[k]);
+    }
+  } else if (threads_ <= 1 || n <= parallel_min_) {
     for (std::int64_t i = 0; i < n; ++i) moved |= body(i);
   } else {
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(| : moved)
     for (std::int64_t i = 0; i < n; ++i) moved |= body(i);
   }
   if (moved || !have_list) rebuildContacts();
+  if (sleeping && lists_dirty_) rebuildActiveLists();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -377,8 +638,9 @@ void IceSolver::computeContacts() {
   Vec3* ti_out = contact_torque_i_.data();
   Vec3* tj_out = contact_torque_j_.data();
   const auto count = static_cast<std::int64_t>(contacts_.pairs.size());
+  const bool sleeping = sleep_params_.enabled;
 
-  parallelFor(count, threads_, parallel_min_, [&](std::int64_t p) {
+  auto pair_kernel = [&](std::int64_t p) {
     const auto [i, j] = pairs[p];
     const Vec3 d = x[j] - x[i];
     const double sum_r = rad[i] + rad[j];
@@ -411,14 +673,19 @@ void IceSolver::computeContacts() {
     f_out[p] = fi;
     ti_out[p] = li * nxf;
     tj_out[p] = lj * nxf;
-  });
+  };
+  if (sleeping) {
+    parallelForList(active_contacts_, threads_, parallel_min_, pair_kernel);
+  } else {
+    parallelFor(count, threads_, parallel_min_, pair_kernel);
+  }
 
   Vec3* F = state_.force.data();
   Vec3* T = state_.torque.data();
   const std::uint32_t* off = contact_inc_offset_.data();
   const std::uint32_t* inc = contact_inc_.data();
   const auto n = static_cast<std::int64_t>(model_.size());
-  parallelFor(n, threads_, parallel_min_, [&](std::int64_t a) {
+  auto gather = [&](std::int64_t a) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (std::uint32_t k = off[a]; k < off[a + 1]; ++k) {
       const std::uint32_t e = inc[k];
@@ -434,7 +701,12 @@ void IceSolver::computeContacts() {
     }
     F[a] += f;
     T[a] += tq;
-  });
+  };
+  if (sleeping) {
+    parallelForList(awake_ids_, threads_, parallel_min_, gather);
+  } else {
+    parallelFor(n, threads_, parallel_min_, gather);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -462,7 +734,9 @@ void IceSolver::computeBonds() {
   const double ct_factor = std::sqrt(2.0 * inv_ratio);
   constexpr double kInvPi = 1.0 / law::kPi;
 
-  parallelFor(count, threads_, parallel_min_, [&](std::int64_t b) {
+  const bool sleeping = sleep_params_.enabled;
+
+  auto bond_kernel = [&](std::int64_t b) {
     if (!bs.intact[b]) return;
     const BondHot& h = hot[b];
     const std::uint32_t i = h.i, j = h.j;
@@ -538,7 +812,12 @@ void IceSolver::computeBonds() {
     bond_force_[b] = fi;
     bond_torque_i_[b] = li * nxf - m_tot;
     bond_torque_j_[b] = lj * nxf + m_tot;
-  });
+  };
+  if (sleeping) {
+    parallelForList(active_bonds_, threads_, parallel_min_, bond_kernel);
+  } else {
+    parallelFor(count, threads_, parallel_min_, bond_kernel);
+  }
 
   Vec3* F = state_.force.data();
   Vec3* T = state_.torque.data();
@@ -546,7 +825,7 @@ void IceSolver::computeBonds() {
   const std::uint32_t* inc = bond_inc_.data();
   const std::uint8_t* intact = bs.intact.data();
   const auto n = static_cast<std::int64_t>(model_.size());
-  parallelFor(n, threads_, parallel_min_, [&](std::int64_t a) {
+  auto gather = [&](std::int64_t a) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (std::uint32_t k = off[a]; k < off[a + 1]; ++k) {
       const std::uint32_t e = inc[k];
@@ -562,7 +841,12 @@ void IceSolver::computeBonds() {
     }
     F[a] += f;
     T[a] += tq;
-  });
+  };
+  if (sleeping) {
+    parallelForList(awake_ids_, threads_, parallel_min_, gather);
+  } else {
+    parallelFor(n, threads_, parallel_min_, gather);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -589,7 +873,7 @@ void IceSolver::computeWater() {
   Vec3* F = state_.force.data();
   Vec3* T = state_.torque.data();
   const auto n = static_cast<std::int64_t>(model_.size());
-  parallelFor(n, threads_, parallel_min_, [&](std::int64_t i) {
+  auto body = [&](std::int64_t i) {
     F[i].z() -= mass[i] * g;
     if (!water) return;
     const double r = rad[i];
@@ -610,7 +894,12 @@ void IceSolver::computeWater() {
       const double frac = vol / (4.0 / 3.0 * law::kPi * r2 * r);
       T[i] -= (k_rot * r2 * r2 * r * frac * std::sqrt(w2)) * w[i];
     }
-  });
+  };
+  if (sleep_params_.enabled) {
+    parallelForList(awake_ids_, threads_, parallel_min_, body);
+  } else {
+    parallelFor(n, threads_, parallel_min_, body);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -626,9 +915,13 @@ void IceSolver::computeBoundary() {
   const Vec3* x = state_.position.data();
   const Vec3* v = damp_velocity_.data();
   Vec3* F = state_.force.data();
+  const bool sleeping = sleep_params_.enabled;
+  const std::uint8_t* awake = sleep_.awake.data();
   // Serial over the (few) held particles: cheaper than a fork/join.
-  for (const std::uint32_t i : boundary_ids_)
+  for (const std::uint32_t i : boundary_ids_) {
+    if (sleeping && !awake[i]) continue;
     F[i].z() += -kv * (x[i].z() - rest[i].z()) - two_zeta * std::sqrt(mass[i] * kv) * v[i].z();
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -647,10 +940,16 @@ void IceSolver::integrate(double dt) {
   const Vec3* F = state_.force.data();
   const Vec3* T = state_.torque.data();
   const auto n = static_cast<std::int64_t>(model_.size());
-  parallelFor(n, threads_, parallel_min_, [&](std::int64_t i) {
+  const bool sleeping = sleep_params_.enabled;
+  const double vs2 = sleep_params_.speed * sleep_params_.speed;
+  const double ws2 = sleep_params_.angular_speed * sleep_params_.angular_speed;
+  std::uint8_t* moving = sleep_.moving.data();
+  auto body = [&](std::int64_t i) {
     if (flags[i] & kFixed) return;
     v[i] += (inv_m[i] * dt) * F[i];
     w[i] += (inv_i[i] * dt) * T[i];
+    // Sleep criterion (solver.hpp header): above v_s or ω_s at any step resets the timer.
+    if (sleeping && (v[i].squaredNorm() > vs2 || w[i].squaredNorm() > ws2)) moving[i] = 1;
     if (flags[i] & kBoundary) {
       v[i].x() = 0.0;
       v[i].y() = 0.0;
@@ -667,7 +966,12 @@ void IceSolver::integrate(double dt) {
       const Quat dq(1.0, h.x(), h.y(), h.z());
       q[i] = (dq * q[i]).normalized();
     }
-  });
+  };
+  if (sleeping) {
+    parallelForList(awake_ids_, threads_, parallel_min_, body);
+  } else {
+    parallelFor(n, threads_, parallel_min_, body);
+  }
   dt_prev_ = dt;
 }
 

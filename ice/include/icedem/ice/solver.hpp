@@ -33,6 +33,40 @@
 // them. No atomics, no order-dependent reductions: results are bitwise independent of
 // the thread count. No allocation inside the step except the rare neighbour rebuild
 // (amortised: vectors keep their capacity) and BondBreak appends past the reserve.
+//
+// Sleeping ice (optional, setSleeping(); solver.sleeping; issue 8). Like the sleeping islands of
+// Box2D/Jolt, but per particle: the intact sheet is one bonded island that is never at rest as a
+// whole while the ship breaks it, so each sphere sleeps on its own and its awake neighbours see
+// it as a fixed sphere. A sleeping particle is not integrated (v = ω = 0, x and q frozen), gets
+// no gravity/buoyancy/drag/boundary force, and its force gather is skipped; the pair kernels
+// (bonds, contacts) run only over the pairs with at least one awake end (compact lists rebuilt
+// when the awake set changes or the Verlet list is rebuilt; capacity reserved, so no per-step
+// allocation). Pairs with both ends asleep keep their state (loads, tangential history)
+// frozen, which is exact because neither end moves.
+//   Fall asleep (checked every K = check_interval steps in beginStep): a particle whose speed
+//   stayed below v_s and angular speed below ω_s at every step (tested in integrate) for the
+//   quiet time T_q, and whose centre is outside the wake region. Never: kFixed particles.
+//   Wake (every step, in beginStep, over the frontier pairs with exactly one sleeping end):
+//   an awake bonded or Verlet-list neighbour moving faster than 2 v_s (or spinning faster
+//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), or a new contact (the
+//   pair touches now and did not at the last contact update). Every K steps: a sleeping
+//   centre inside the wake region = the hull's world AABB (setWakeRegion) grown by the wake
+//   distance. A woken particle restarts with v = ω = 0 and its quiet timer at 0.
+// Derived defaults (resolved by setSleeping; m̄, r̄ the mean particle mass and radius):
+//   v_s = g √(m̄ / K_n): a sphere hitting a resting neighbour at v_s compresses the contact
+//         by v_s/√(K_n/m̄) = m̄ g / K_n, the overlap its own weight makes -- motion at the
+//         level of the static deformation (Table 1: 1.7 cm/s, 1.6 % of the 1.028 m/s ship).
+//   ω_s = v_s / r̄ (the same surface speed).
+//   T_q = 2π √(m̄ / (ρ_w g π r̄²)), the heave period of a floating sphere (waterplane π r̄²):
+//         a heaving sphere passes its fastest point within T_q, so it cannot fall asleep
+//         at a turning point (Table 1, r = 0.3 m: 1.24 s).
+//   wake distance = π ℓ, ℓ = (E_b H³ / (12 (1 - ν²) ρ_w g))^¼ the characteristic length of
+//         a floating elastic plate (ν = 0.3, E_b the bond Young modulus as an estimate of the
+//         sheet's, H = ice thickness): the deflection under a load has decayed to e^-π ≈ 4 %
+//         at π ℓ (Table 1: ℓ = 5.9 m, 18.5 m); never less than 2 r_max + skin, the hull
+//         coupling's candidate margin, so no sleeping sphere can touch the hull.
+// Thread-count independence holds with sleeping on: every decision is per particle or per
+// pair and applied serially in index order.
 #pragma once
 
 #include <array>
@@ -88,6 +122,37 @@ struct ContactState {
   std::vector<double> normal_force;  ///< [P] N, K_n δ + c_n δ̇ (repulsive positive) when touching
 };
 
+/// Sleeping ice (file header). NaN fields take the derived defaults when setSleeping resolves
+/// them; sleepParams() returns the resolved values.
+struct SleepParams {
+  bool enabled = false;
+  double speed = kUnset;          ///< v_s, m/s: sleep below this speed (wake: above 2 v_s)
+  double angular_speed = kUnset;  ///< ω_s, rad/s: likewise for the angular speed
+  double quiet_time = kUnset;     ///< T_q, s: below both for this long -> asleep
+  double wake_distance = kUnset;  ///< m: the wake region is the hull AABB grown by this
+  int check_interval = 16;        ///< K, steps between the sleep (and wake-region) checks
+};
+
+/// Mutable sleep state: what a checkpoint saves and restoreSleepState() puts back. With
+/// sleeping off every particle is awake and only the counters move.
+struct SleepState {
+  std::vector<std::uint8_t> awake;   ///< [N] 1 awake, 0 asleep
+  std::vector<double> quiet_time;    ///< [N] s below v_s and ω_s (at the last check)
+  std::vector<std::uint8_t> moving;  ///< [N] 1: above v_s or ω_s at a step since the last check
+  std::uint32_t steps_since_check = 0;
+  double time_since_check = 0.0;           ///< s
+  std::uint64_t steps = 0;                 ///< beginStep calls
+  std::uint64_t awake_particle_steps = 0;  ///< Σ over steps of the awake count
+  std::uint64_t sleeps = 0;                ///< particles put to sleep
+  std::uint64_t wakes = 0;                 ///< particles woken
+};
+
+/// Axis-aligned box, world frame, m (the wake region before growing). Empty when lo > hi.
+struct Aabb {
+  Vec3 lo = Vec3::Constant(1.0);
+  Vec3 hi = Vec3::Constant(-1.0);
+};
+
 class IceSolver {
  public:
   /// Generates the level-ice sheet (scenes.hpp levelIceSheet). Throws std::invalid_argument.
@@ -141,6 +206,22 @@ class IceSolver {
   int threads() const { return threads_; }
   const PhaseTimes& phaseTimes() const { return times_; }
   void resetPhaseTimes() { times_ = {}; }
+  // ---- sleeping ice (file header) ----
+  /// Resolves the NaN fields (derived defaults) and switches sleeping on or off; every
+  /// particle is awake afterwards. Throws std::invalid_argument on a non-positive value or
+  /// when a default cannot be derived (no gravity or no water): set it explicitly then.
+  void setSleeping(const SleepParams& p);
+  const SleepParams& sleepParams() const { return sleep_params_; }  ///< resolved
+  /// The hull's world AABB this step (not grown; the solver adds the wake distance).
+  void setWakeRegion(const Aabb& hull_box) { wake_box_ = hull_box; }
+  const SleepState& sleepState() const { return sleep_; }
+  /// Puts a saved sleep state back (checkpoints): sizes must match N; rebuilds the active
+  /// lists. Throws std::invalid_argument on a size mismatch.
+  void restoreSleepState(const SleepState& s);
+  std::uint32_t awakeCount() const { return awake_count_; }
+  /// Σ awake particles over the steps / (N × steps) since construction (1 with sleeping off).
+  double meanAwakeFraction() const;
+
   /// dt of the last integrate(): the interval the next incremental updates span, s.
   double lastStep() const { return dt_prev_; }
   /// [N] m/s, predicted full-step velocity of this step's dashpots (valid after beginStep).
@@ -153,6 +234,10 @@ class IceSolver {
   void buildBonds(std::vector<std::array<std::uint32_t, 2>> pairs);
   void buildBondIncidence();
   void rebuildContacts();
+  void updateSleep();          ///< beginStep: wake/sleep decisions (sleeping on)
+  void rebuildActiveLists();   ///< awake ids, active and frontier bonds and contacts
+  void wake(std::uint32_t i);  ///< asleep -> awake (v = ω = 0, timer 0); marks the lists dirty
+  bool inWakeRegion(const Vec3& x) const;
 
   IceParams params_;
   ParticleModel model_;
@@ -198,6 +283,20 @@ class IceSolver {
   std::vector<std::uint32_t> old_offsets_;
   std::vector<std::uint32_t> old_neighbours_;
   std::vector<Vec3> old_tangential_;
+
+  std::vector<std::uint32_t> inc_cursor_;  ///< [N] scratch of buildIncidence
+
+  // Sleeping (file header).
+  SleepParams sleep_params_;
+  SleepState sleep_;
+  Aabb wake_box_;
+  std::uint32_t awake_count_ = 0;
+  bool lists_dirty_ = true;                       ///< the active lists need a rebuild
+  std::vector<std::uint32_t> awake_ids_;          ///< [A] awake particles, ascending
+  std::vector<std::uint32_t> active_bonds_;       ///< intact bonds with >= 1 awake end, ascending
+  std::vector<std::uint32_t> frontier_bonds_;     ///< intact bonds with exactly one awake end
+  std::vector<std::uint32_t> active_contacts_;    ///< Verlet pairs with >= 1 awake end
+  std::vector<std::uint32_t> frontier_contacts_;  ///< Verlet pairs with exactly one awake end
 
   int threads_ = 1;
   std::int64_t parallel_min_ = 4096;
