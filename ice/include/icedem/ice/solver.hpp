@@ -63,7 +63,7 @@
 //   wake distance = π ℓ, ℓ = (E_b H³ / (12 (1 - ν²) ρ_w g))^¼ the characteristic length of
 //         a floating elastic plate (ν = 0.3, E_b the bond Young modulus as an estimate of the
 //         sheet's, H = ice thickness): the deflection under a load has decayed to e^-π ≈ 4 %
-//         at π ℓ (Table 1: ℓ = 5.9 m, 18.5 m); never less than 2 r_max + skin, the hull
+//         at π ℓ (Table 1: ℓ = 5.9 m, π ℓ = 18.6 m); never less than 2 r_max + skin, the hull
 //         coupling's candidate margin, so no sleeping sphere can touch the hull.
 // Thread-count independence holds with sleeping on: every decision is per particle or per
 // pair and applied serially in index order.
