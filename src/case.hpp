@@ -43,8 +43,11 @@ struct AnalysisConfig {
 };
 
 struct SolverConfig {
-  int threads = 0;        ///< solver.threads; 0: all cores
-  bool sleeping = false;  ///< solver.sleeping: not implemented yet (issue 8); true only warns
+  int threads = 0;                     ///< solver.threads; 0: all cores
+  bool sleeping = false;               ///< solver.sleeping (ice::SleepParams, solver.hpp)
+  double sleep_speed = ice::kUnset;    ///< solver.sleep_speed, m/s; NaN: derived
+  double sleep_time = ice::kUnset;     ///< solver.sleep_time, s; NaN: derived
+  double wake_distance = ice::kUnset;  ///< solver.wake_distance, m; NaN: derived
 };
 
 /// Ice strength for the empirical resistance formulas (summary.json "empirical"); unset: the

@@ -436,8 +436,24 @@ std::vector<Entry> buildSchema() {
       [](auto& c) -> auto& { return c.solver.threads; }));
   s.push_back(boolean(
       "solver.sleeping", false,
-      "skip ice at rest far from the ship (not implemented yet: every particle stays awake)",
+      "skip ice at rest away from the ship: not integrated, no forces (sleeping ice, "
+      "ice/include/icedem/ice/solver.hpp)",
       [](auto& c) -> auto& { return c.solver.sleeping; }));
+  s.push_back(nanReal(
+      "solver.sleep_speed", "m/s", "g sqrt(m/K_n), m the mean sphere mass", kPositive,
+      "sleeping: a sphere slower than this (and spinning slower than it / r) for "
+      "solver.sleep_time falls asleep; an awake neighbour faster than twice it wakes it",
+      [](auto& c) -> auto& { return c.solver.sleep_speed; }));
+  s.push_back(nanReal(
+      "solver.sleep_time", "s", "the heave period 2 pi sqrt(m / (rho_w g pi r^2))", kPositive,
+      "sleeping: how long a sphere must stay below solver.sleep_speed to fall asleep",
+      [](auto& c) -> auto& { return c.solver.sleep_time; }));
+  s.push_back(nanReal(
+      "solver.wake_distance", "m",
+      "pi times the floating-plate length (E_b H^3 / (12 (1 - 0.3^2) rho_w g))^(1/4)", kNonNegative,
+      "sleeping: spheres within this distance of the hull's bounding box stay awake "
+      "(at least 2 r_max + Verlet skin)",
+      [](auto& c) -> auto& { return c.solver.wake_distance; }));
 
   for (Entry& e : s) {
     if (!e.key.default_text.empty()) continue;

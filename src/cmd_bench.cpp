@@ -64,20 +64,23 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       Simulation sim(config, options);
       for (long i = 0; i < args->warmup; ++i) sim.step();
       sim.resetPhaseTimes();
+      const std::uint64_t awake_before = sim.awakeParticleSteps();
       const auto start = std::chrono::steady_clock::now();
       for (long i = 0; i < args->steps; ++i) sim.step();
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double n = sim.particleCount();
-      const double awake = sim.awakeParticleCount();
+      // Awake particle-steps of the timed steps (the awake count changes with sleeping on).
+      const double awake_steps = static_cast<double>(sim.awakeParticleSteps() - awake_before);
       out["case"] = file.string();
       out["particles"] = sim.particleCount();
-      out["awake_particles"] = sim.awakeParticleCount();
+      out["awake_particles"] = sim.awakeParticleCount();  // at the end
+      out["mean_awake_fraction"] = awake_steps / (n * static_cast<double>(args->steps));
       out["steps"] = args->steps;
       out["wall_seconds"] = wall;
       out["steps_per_second"] = args->steps / wall;
       out["particle_steps_per_second"] = n * args->steps / wall;
-      out["awake_particle_steps_per_second"] = awake * args->steps / wall;
+      out["awake_particle_steps_per_second"] = awake_steps / wall;
       out["threads"] = sim.threads();
       out["time_step"] = sim.timeStep();
       out["phases"] = sim.phaseTimes();
@@ -96,6 +99,11 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
         out["particles"].get<long>(), args->steps, out["threads"].get<int>(),
         out["wall_seconds"].get<double>(), out["particle_steps_per_second"].get<double>(),
         out["steps_per_second"].get<double>(), out["peak_memory_mib"].get<double>());
+    std::cout << fmt::format(
+        "  awake: {:.3g} awake particle-steps/s (mean awake fraction {:.3f}), all particles: "
+        "{:.3g} particle-steps/s\n",
+        out["awake_particle_steps_per_second"].get<double>(),
+        out["mean_awake_fraction"].get<double>(), out["particle_steps_per_second"].get<double>());
     for (const auto& [phase, seconds] : out["phases"].items()) {
       std::cout << fmt::format("  {:<12} {:8.3f} s  {:5.1f} %\n", phase, seconds.get<double>(),
                                100.0 * seconds.get<double>() / out["wall_seconds"].get<double>());

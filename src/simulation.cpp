@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <stdexcept>
 
 #include "errors.hpp"
 #include "hull_json.hpp"
@@ -86,6 +87,32 @@ std::filesystem::path createOutputDir(const CaseConfig& c, const RunOptions& o) 
   return dir;
 }
 
+/// Sleeping ice from the case (solver.sleeping, solver.sleep_speed/_time, solver.wake_distance).
+ice::SleepParams caseSleepParams(const CaseConfig& c) {
+  ice::SleepParams p;
+  p.enabled = c.solver.sleeping;
+  p.speed = c.solver.sleep_speed;
+  p.quiet_time = c.solver.sleep_time;
+  p.wake_distance = c.solver.wake_distance;
+  return p;
+}
+
+/// World AABB of the body-frame box [lo, hi] at `pose` (its 8 corners transformed): the
+/// wake region of sleeping ice before the solver grows it by the wake distance.
+ice::Aabb worldBox(const Vector3d& lo, const Vector3d& hi, const ship::Pose& pose) {
+  ice::Aabb box;
+  box.lo = Vector3d::Constant(std::numeric_limits<double>::infinity());
+  box.hi = -box.lo;
+  for (int k = 0; k < 8; ++k) {
+    const Vector3d corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                          (k & 4) ? hi.z() : lo.z());
+    const Vector3d w = pose.position + pose.orientation * corner;
+    box.lo = box.lo.cwiseMin(w);
+    box.hi = box.hi.cwiseMax(w);
+  }
+  return box;
+}
+
 int resolveThreads(int requested, int from_case) {
   int n = requested > 0 ? requested : from_case;
   return n > 0 ? n : omp_get_max_threads();
@@ -113,6 +140,8 @@ struct Simulation::Impl {
   double start_x = 0.0;      ///< x of the hull reference point at t = 0
   double travel_goal = 0.0;  ///< m of ship travel to run
 
+  Vector3d hull_lo = Vector3d::Zero(), hull_hi = Vector3d::Zero();  ///< body-frame AABB, m
+
   std::vector<ice::BondBreak> breaks;  ///< this step's breaks (capacity kept)
   std::size_t tensile = 0, shear = 0;
 
@@ -138,10 +167,26 @@ struct Simulation::Impl {
           "output.checkpoint_interval is set but checkpoints are not implemented yet: "
           "no checkpoint.h5 will be written");
     }
-    if (c.solver.sleeping) {
-      spdlog::warn("solver.sleeping = true is not implemented yet: every particle stays awake");
-    }
     ice.setThreads(threads);
+    if (c.solver.sleeping) {
+      try {
+        ice.setSleeping(caseSleepParams(c));
+      } catch (const std::invalid_argument& e) {
+        throw InputError(
+            fmt::format("solver.sleeping: {} (set solver.sleep_speed, solver.sleep_time and "
+                        "solver.wake_distance explicitly)",
+                        e.what()));
+      }
+      const auto& sp = ice.sleepParams();
+      spdlog::info(
+          "sleeping ice: below {:.3g} m/s for {:.3g} s, wake distance {:.3g} m around the hull",
+          sp.speed, sp.quiet_time, sp.wake_distance);
+    }
+    hull_lo = hull_hi = hull.mesh.vertices.empty() ? Vector3d::Zero() : hull.mesh.vertices[0];
+    for (const Vector3d& v : hull.mesh.vertices) {
+      hull_lo = hull_lo.cwiseMin(v);
+      hull_hi = hull_hi.cwiseMax(v);
+    }
 
     // Time step [4], [5]: the stiffest spring in play, including the hull contact.
     auto limit = ice.stableTimeStep(c.time.step_fraction);
@@ -186,7 +231,8 @@ struct Simulation::Impl {
 
   /// One time step: the phases of the physics in order (DESIGN §2-5).
   void step() {
-    ice.beginStep();        // zero forces; refresh the Verlet neighbour list when needed
+    if (config.solver.sleeping) ice.setWakeRegion(worldBox(hull_lo, hull_hi, motion->pose()));
+    ice.beginStep();        // sleep/wake; zero forces; refresh the Verlet list when needed
     ice.computeContacts();  // ice-ice spring-dashpot + Coulomb (DESIGN §2, [D1])
     ice.computeBonds();     // parallel bonds: F_n, F_s, M_n, M_s (paper Fig. 2a)
     ice.computeWater();     // gravity, buoyancy [D2], drag [3]
@@ -270,7 +316,10 @@ std::uint32_t Simulation::particleCount() const {
   return impl_->ice.particles().size();
 }
 std::uint32_t Simulation::awakeParticleCount() const {
-  return impl_->ice.particles().size();
+  return impl_->ice.awakeCount();
+}
+std::uint64_t Simulation::awakeParticleSteps() const {
+  return impl_->ice.sleepState().awake_particle_steps;
 }
 int Simulation::threads() const {
   return impl_->threads;
@@ -391,6 +440,17 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
   out["steady"] = steady;
 
   out["fracture"] = {{"broken_bonds", tensile + shear}, {"tensile", tensile}, {"shear", shear}};
+  {
+    const auto& sp = ice.sleepParams();
+    const bool on = config.solver.sleeping;
+    out["sleeping"] = {{"enabled", on},
+                       {"mean_awake_fraction", ice.meanAwakeFraction()},
+                       {"sleep_speed", on ? json(sp.speed) : json(nullptr)},
+                       {"sleep_time", on ? json(sp.quiet_time) : json(nullptr)},
+                       {"wake_distance", on ? json(sp.wake_distance) : json(nullptr)},
+                       {"sleeps", ice.sleepState().sleeps},
+                       {"wakes", ice.sleepState().wakes}};
+  }
 
   const auto floes = ice::labelFloes(ice.particles().size(), ice.bondModel().pairs,
                                      ice.bondState().intact, ice.cellArea());

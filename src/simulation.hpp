@@ -46,7 +46,9 @@ class Simulation {
 
   double timeStep() const;
   std::uint32_t particleCount() const;
-  std::uint32_t awakeParticleCount() const;  ///< all particles until sleeping lands (issue 8)
+  std::uint32_t awakeParticleCount() const;  ///< particles awake now (all with sleeping off)
+  /// Σ over the steps since construction of the awake particle count (particle-steps).
+  std::uint64_t awakeParticleSteps() const;
   int threads() const;
   /// Seconds per phase since construction or resetPhaseTimes(): the ice phases, the hull
   /// coupling (query, narrow, force) and the ship motion.
