@@ -110,6 +110,8 @@ struct HullIceCoupling::Impl {
   std::int64_t call = 0;
 
   void ensureParticles(std::uint32_t n);
+  void reserveCandidates(const ice::ParticleModel& particles);
+  std::size_t cand_reserved = 0;  ///< candidates the per-step arrays have room for
   int threadCount() const { return threads > 0 ? threads : omp_get_max_threads(); }
   bool incident(std::uint32_t t, const FeatureKey& key) const;
   bool sharesVertex(const FeatureKey& x, const FeatureKey& y) const;
@@ -128,6 +130,32 @@ void HullIceCoupling::Impl::ensureParticles(std::uint32_t n) {
   hist_key.resize(std::size_t(n) * kMaxContacts, FeatureKey{});
   hist_spring.resize(std::size_t(n) * kMaxContacts, Vector3d::Zero());
   hist_stamp.resize(n, -1);
+}
+
+// Room for the per-step candidate arrays, the contact records and the per-sphere triangle
+// lists, so that apply() does not allocate in the step (issue 8): candidates are spheres
+// whose centre lies in the hull AABB grown by r_max + skin, so at most as many as fit in that
+// box at the density of a close packing (0.74 of its volume in spheres of the smallest
+// radius), and at most N. Records: 2 per candidate; triangle lists: 64 per sphere (beyond
+// these the vectors grow, once).
+void HullIceCoupling::Impl::reserveCandidates(const ice::ParticleModel& particles) {
+  const std::uint32_t n = particles.size();
+  if (cand_reserved > 0 || n == 0) return;
+  const double r_min = *std::min_element(particles.radius.begin(), particles.radius.end());
+  const double r_max = *std::max_element(particles.radius.begin(), particles.radius.end());
+  // The body box turns with the hull: its world AABB fits in the cube of its diagonal.
+  const double side = (body_max - body_min).norm() + 2.0 * (r_max + skin);
+  const double fit = 0.74 * side * side * side / (4.0 / 3.0 * M_PI * r_min * r_min * r_min);
+  const std::size_t c = fit < n ? static_cast<std::size_t>(fit) + 1 : n;
+  cand.reserve(c);
+  cand_centre.resize(c);
+  cand_count.resize(c);
+  cand_contact.resize(c * kMaxContacts);
+  cand_point.resize(c * kMaxContacts);
+  cand_force.resize(c * kMaxContacts);
+  records.reserve(2 * c);
+  for (auto& list : tri_cache) list.reserve(64);
+  cand_reserved = c;
 }
 
 bool HullIceCoupling::Impl::incident(std::uint32_t t, const FeatureKey& key) const {
@@ -358,6 +386,7 @@ ship::HullLoad HullIceCoupling::apply(const ship::Pose& pose, const ice::Particl
   Impl& m = *impl_;
   const std::uint32_t n = particles.size();
   m.ensureParticles(n);
+  m.reserveCandidates(particles);
   ++m.call;
   ++m.times.calls;
   const int nthreads = m.threadCount();

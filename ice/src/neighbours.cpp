@@ -65,6 +65,12 @@ void NeighbourList::build(std::span<const Vec3> x, std::span<const double> r, do
 
   // Counting sort of the particles into cells; within a cell, ascending particle id.
   cell_of_.resize(n);
+  // The grid has at most 4 N + 64 cells (above): room for that, so a growing bounding box of
+  // the ice does not reallocate in the step (issue 8).
+  if (cell_start_.capacity() < 4 * std::size_t(n) + 65) {
+    cell_start_.reserve(4 * std::size_t(n) + 65);
+    counts_.reserve(4 * std::size_t(n) + 65);  // first the per-cell cursor, then per particle
+  }
   cell_start_.assign(cells + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i) {
     cell_of_[i] = g.cellOf(x[i]);
@@ -109,7 +115,8 @@ void NeighbourList::build(std::span<const Vec3> x, std::span<const double> r, do
     counts_[i] = count;
   }
   for (std::uint32_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
-  neighbours_.resize(offsets_[n]);
+  if (neighbours_.capacity() < offsets_[n]) neighbours_.reserve(offsets_[n] + offsets_[n] / 2 + 64);
+  neighbours_.resize(offsets_[n]);  // (50 % headroom when it grows as broken ice packs)
 #pragma omp parallel for schedule(static) num_threads(threads) if (ni > 4096)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::uint32_t>(ii);

@@ -52,6 +52,14 @@ void parallelForList(const std::vector<std::uint32_t>& list, int threads, std::i
               [&](std::int64_t k) { body(static_cast<std::int64_t>(ids[k])); });
 }
 
+/// Capacity for `count` items with 50 % headroom when it must grow: the Verlet list grows as
+/// broken ice packs, and the per-pair arrays then reallocate a few times per run instead of
+/// at every rebuild that adds a pair (no allocation in the step once grown; issue 8).
+template <class V>
+void reserveFor(V& v, std::size_t count) {
+  if (v.capacity() < count) v.reserve(count + count / 2 + 64);
+}
+
 /// Builds the particle -> pair incidence CSR for pairs [P]; order: for each particle, all
 /// pairs in ascending pair id (deterministic; identical for any thread count). `cursor` is
 /// scratch (capacity kept: no allocation once grown).
@@ -60,6 +68,7 @@ void buildIncidence(std::uint32_t n, std::uint32_t count, PairAt pair_at,
                     std::vector<std::uint32_t>& offset, std::vector<std::uint32_t>& entries,
                     std::vector<std::uint32_t>& cursor) {
   offset.assign(n + 1, 0);
+  reserveFor(entries, 2 * std::size_t(count));
   for (std::uint32_t p = 0; p < count; ++p) {
     const auto [i, j] = pair_at(p);
     ++offset[i + 1];
@@ -288,6 +297,16 @@ void IceSolver::rebuildContacts() {
   const auto off = neighbours_.offsets();
   const auto nb = neighbours_.neighbours();
   const std::uint32_t count = neighbours_.pairCount();
+  reserveFor(old_offsets_, std::size_t(n) + 1);  // copies of this list at the next rebuild
+  reserveFor(old_neighbours_, count);
+  reserveFor(contacts_.pairs, count);
+  reserveFor(contacts_.tangential, count);  // (swapped with old_tangential_ at every rebuild)
+  reserveFor(old_tangential_, count);
+  reserveFor(contacts_.overlap, count);
+  reserveFor(contacts_.normal_force, count);
+  reserveFor(contact_force_, count);
+  reserveFor(contact_torque_i_, count);
+  reserveFor(contact_torque_j_, count);
   contacts_.pairs.resize(count);
   contacts_.tangential.assign(count, Vec3::Zero());
   contacts_.overlap.assign(count, 0.0);
@@ -529,10 +548,8 @@ void IceSolver::rebuildActiveLists() {
   active_contacts_.clear();
   frontier_contacts_.clear();
   const auto count = static_cast<std::uint32_t>(contacts_.pairs.size());
-  if (active_contacts_.capacity() < count) {  // the Verlet list grew past every earlier size
-    active_contacts_.reserve(count + count / 4);
-    frontier_contacts_.reserve(count + count / 4);
-  }
+  reserveFor(active_contacts_, count);  // the Verlet list grew past every earlier size
+  reserveFor(frontier_contacts_, count);
   for (std::uint32_t p = 0; p < count; ++p) {
     const auto [i, j] = contacts_.pairs[p];
     const int ends = awake[i] + awake[j];
