@@ -466,6 +466,13 @@ void IceSolver::updateSleep() {
   const double vw2 = 4.0 * sp.speed * sp.speed;  // wake above 2 v_s, 2 ω_s (hysteresis)
   const double ww2 = 4.0 * sp.angular_speed * sp.angular_speed;
   auto fast = [&](std::uint32_t a) { return v[a].squaredNorm() > vw2 || w[a].squaredNorm() > ww2; };
+  // A pull or push on the sleeper above its own weight m g (it would accelerate at more than
+  // g): quasi-static loading that the speed test alone would miss. Off without gravity.
+  const double g2 = params_.gravity * params_.gravity;
+  const double* mass = model_.mass.data();
+  auto loaded = [&](std::uint32_t a, const Vec3& f) {
+    return g2 > 0.0 && f.squaredNorm() > mass[a] * mass[a] * g2;
+  };
 
   // 1. Every step: the frontier (pairs with exactly one awake end at the last list build;
   //    the awake set has not changed since). Waking is idempotent, a woken sphere has
@@ -476,14 +483,14 @@ void IceSolver::updateSleep() {
     const auto [i, j] = bond_model_.pairs[b];
     if (awake[i] && awake[j]) continue;
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
-    if (fast(other)) wake(sleeper);
+    if (fast(other) || loaded(sleeper, bond_force_[b])) wake(sleeper);  // (last step's load)
   }
   const double* overlap = contacts_.overlap.data();
   for (const std::uint32_t p : frontier_contacts_) {
     const auto [i, j] = contacts_.pairs[p];
     if (awake[i] && awake[j]) continue;
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
-    if (fast(other)) {
+    if (fast(other) || (overlap[p] > 0.0 && loaded(sleeper, contact_force_[p]))) {
       wake(sleeper);
       continue;
     }

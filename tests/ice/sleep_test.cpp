@@ -1,7 +1,7 @@
 // Unit tests of sleeping ice (ice/src/solver.cpp, "Sleeping ice" in solver.hpp): the derived
-// thresholds, falling asleep, waking by a moving neighbour, by the wake region and by a new
-// contact, sleeping off (or nothing asleep) = the all-awake results bitwise, and thread-count
-// independence with sleeping on.
+// thresholds, falling asleep, waking by a moving neighbour, by a load above the weight, by the
+// wake region and by a new contact, sleeping off (or nothing asleep) = the all-awake results
+// bitwise, and thread-count independence with sleeping on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -145,6 +145,46 @@ TEST(Sleep, SleepingParticleWokenByAMovingBondedNeighbour) {
   run(s, 200, br);
   EXPECT_GT(s.awakeCount(), 7u);
   EXPECT_GT(s.sleepState().wakes, 7u);
+}
+
+TEST(Sleep, SleepingParticleWokenByABondLoadAboveItsWeight) {
+  // A held (kFixed, v = 0: never fast) interior sphere is moved 0.1 mm along x once its
+  // neighbours sleep: its bonds then load them with up to k̄_n A · 0.1 mm ≈ 30 kN >> m g ≈ 1.1 kN
+  // (the incremental shear does not see a jump: only the total normal force does).
+  IceParams p;
+  Scene sc = smallSheet(p, 8.0, 4.0);
+  std::uint32_t held = 0;
+  for (std::uint32_t i = 0; i < sc.model.size(); ++i)
+    if ((sc.state.position[i] - Vec3(4.0, 0.0, 0.0)).head<2>().norm() <
+        (sc.state.position[held] - Vec3(4.0, 0.0, 0.0)).head<2>().norm())
+      held = i;
+  sc.model.flags[held] = kFixed;
+  IceSolver s(p, std::move(sc));
+  s.setSleeping(quickSleep());
+  std::vector<BondBreak> br;
+  run(s, stepsFor(s, 0.02) + 2 * s.sleepParams().check_interval, br);
+  ASSERT_EQ(s.awakeCount(), 1u);  // the held one never sleeps
+  std::vector<std::uint32_t> bonded;
+  for (const auto& [i, j] : s.bondModel().pairs) {
+    if (i == held) bonded.push_back(j);
+    if (j == held) bonded.push_back(i);
+  }
+  ASSERT_EQ(bonded.size(), 6u);
+  s.state().position[held].x() += 1e-4;  // normal loads 15-30 kN in all six bonds
+  const double dt = s.stableTimeStep().dt;
+  s.step(dt, 0.0, br);  // the bond kernel sees the move
+  // The three on the +x side are pushed into contact (a new contact wakes them at once);
+  // the three pulled on the -x side only by the load, at the next frontier check.
+  int pulled = 0;
+  for (const std::uint32_t j : bonded) {
+    if (s.state().position[j].x() > s.state().position[held].x()) continue;
+    ++pulled;
+    EXPECT_EQ(s.sleepState().awake[j], 0) << j;
+  }
+  EXPECT_EQ(pulled, 3);
+  s.step(dt, dt, br);  // the frontier check sees the loads
+  for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 1) << j;
+  EXPECT_EQ(s.state().velocity[held].squaredNorm(), 0.0);
 }
 
 TEST(Sleep, WakeRegionWakesExactlyTheParticlesInsideIt) {

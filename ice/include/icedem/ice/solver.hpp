@@ -48,10 +48,12 @@
 //   quiet time T_q, and whose centre is outside the wake region. Never: kFixed particles.
 //   Wake (every step, in beginStep, over the frontier pairs with exactly one sleeping end):
 //   an awake bonded or Verlet-list neighbour moving faster than 2 v_s (or spinning faster
-//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), or a new contact (the
-//   pair touches now and did not at the last contact update). Every K steps: a sleeping
-//   centre inside the wake region = the hull's world AABB (setWakeRegion) grown by the wake
-//   distance. A woken particle restarts with v = ω = 0 and its quiet timer at 0.
+//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), a bond or contact
+//   force on it (the last step's, from its awake neighbour) above its own weight m g -- it
+//   would accelerate at more than g: the quasi-static loading the speed test misses -- or a
+//   new contact (the pair touches now and did not at the last contact update). Every K
+//   steps: a sleeping centre inside the wake region = the hull's world AABB (setWakeRegion)
+//   grown by the wake distance. A woken particle restarts with v = ω = 0, its timer at 0.
 // Derived defaults (resolved by setSleeping; m̄, r̄ the mean particle mass and radius):
 //   v_s = g √(m̄ / K_n): a sphere hitting a resting neighbour at v_s compresses the contact
 //         by v_s/√(K_n/m̄) = m̄ g / K_n, the overlap its own weight makes -- motion at the
