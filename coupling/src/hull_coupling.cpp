@@ -136,16 +136,16 @@ void HullIceCoupling::Impl::ensureParticles(std::uint32_t n) {
 // lists, so that apply() does not allocate in the step (issue 8): candidates are spheres
 // whose centre lies in the hull AABB grown by r_max + skin, so at most as many as fit in that
 // box at the density of a close packing (0.74 of its volume in spheres of the smallest
-// radius), and at most N. Records: 2 per candidate; triangle lists: 64 per sphere (beyond
-// these the vectors grow, once).
+// radius), and at most N. The box is the body-frame one (upright hull; a turned hull's world
+// AABB is larger and the arrays then grow, once). Records: 2 per candidate; triangle lists:
+// 64 per sphere (beyond these the vectors grow, once). Snow Dragon case: N = 51k, ~1 kB each.
 void HullIceCoupling::Impl::reserveCandidates(const ice::ParticleModel& particles) {
   const std::uint32_t n = particles.size();
   if (cand_reserved > 0 || n == 0) return;
   const double r_min = *std::min_element(particles.radius.begin(), particles.radius.end());
   const double r_max = *std::max_element(particles.radius.begin(), particles.radius.end());
-  // The body box turns with the hull: its world AABB fits in the cube of its diagonal.
-  const double side = (body_max - body_min).norm() + 2.0 * (r_max + skin);
-  const double fit = 0.74 * side * side * side / (4.0 / 3.0 * M_PI * r_min * r_min * r_min);
+  const Vector3d box = (body_max - body_min).array() + 2.0 * (r_max + skin);
+  const double fit = 0.74 * box.prod() / (4.0 / 3.0 * M_PI * r_min * r_min * r_min);
   const std::size_t c = fit < n ? static_cast<std::size_t>(fit) + 1 : n;
   cand.reserve(c);
   cand_centre.resize(c);
