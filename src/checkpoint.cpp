@@ -70,10 +70,22 @@ class Reader {
     if (!h5_.contains(path)) bad(path + " is missing");
     return h5_.openDataset(path).rows();
   }
+  bool contains(const std::string& path) const { return h5_.contains(path); }
   template <class F>
   auto attr(const char* name, F get) const -> decltype(get()) {
     if (!h5_.hasAttribute(name)) bad(fmt::format("attribute {} is missing", name));
     return get();
+  }
+  /// Attributes of a group.
+  double real(const char* group, const char* name) const {
+    const h5::Group g = h5_.openGroup(group);
+    if (!g.hasAttribute(name)) bad(fmt::format("attribute {}/{} is missing", group, name));
+    return g.doubleAttribute(name);
+  }
+  std::int64_t integer(const char* group, const char* name) const {
+    const h5::Group g = h5_.openGroup(group);
+    if (!g.hasAttribute(name)) bad(fmt::format("attribute {}/{} is missing", group, name));
+    return g.intAttribute(name);
   }
   double real(const char* name) const {
     return attr(name, [&] { return h5_.doubleAttribute(name); });
@@ -191,6 +203,22 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
     g = f.createGroup("loads");
     g.write<double>("distance", c.load_distance);
     g.write<double>("force", flat(c.load_force), 3);
+    if (c.sleeping) {
+      const ice::SleepState& s = c.sleep;
+      g = f.createGroup("sleep");
+      g.write<std::uint8_t>("awake", s.awake);
+      g.write<double>("quiet_time", s.quiet_time);
+      g.write<std::uint8_t>("moving", s.moving);
+      g.write<double>("bond_force", flat(c.bond_force), 3);
+      g.write<double>("contact_force", flat(c.contact_force), 3);
+      g.write<double>("overlap", c.overlap);
+      g.setAttribute("steps_since_check", static_cast<std::int64_t>(s.steps_since_check));
+      g.setAttribute("time_since_check", s.time_since_check);
+      g.setAttribute("steps", static_cast<std::int64_t>(s.steps));
+      g.setAttribute("awake_particle_steps", static_cast<std::int64_t>(s.awake_particle_steps));
+      g.setAttribute("sleeps", static_cast<std::int64_t>(s.sleeps));
+      g.setAttribute("wakes", static_cast<std::int64_t>(s.wakes));
+    }
     f.flush();
   }  // closed here
   syncPath(tmp);
@@ -303,6 +331,26 @@ Checkpoint readCheckpoint(const fs::path& dir) {
   const std::size_t rows = r.rows("loads/distance");
   c.load_distance = r.read<double>("loads/distance", rows, 0);
   c.load_force = r.vec3("loads/force", rows);
+
+  c.sleeping = r.contains("sleep");
+  if (c.sleeping) {
+    ice::SleepState& s = c.sleep;
+    s.awake = r.read<std::uint8_t>("sleep/awake", n, 0);
+    s.quiet_time = r.read<double>("sleep/quiet_time", n, 0);
+    s.moving = r.read<std::uint8_t>("sleep/moving", n, 0);
+    c.bond_force = r.vec3("sleep/bond_force", m);
+    c.contact_force = r.vec3("sleep/contact_force", pairs);
+    c.overlap = r.read<double>("sleep/overlap", pairs, 0);
+    const auto count = [&](const char* name) {
+      return static_cast<std::uint64_t>(r.integer("sleep", name));
+    };
+    s.steps_since_check = static_cast<std::uint32_t>(count("steps_since_check"));
+    s.time_since_check = r.real("sleep", "time_since_check");
+    s.steps = count("steps");
+    s.awake_particle_steps = count("awake_particle_steps");
+    s.sleeps = count("sleeps");
+    s.wakes = count("wakes");
+  }
   return c;
 }
 

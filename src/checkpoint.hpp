@@ -16,6 +16,11 @@
 //             (the ice-ice Verlet list and its tangential springs)
 //   /hull_contacts/particle [H], kind [H], a [H], b [H], spring [H x 3]
 //   /loads/distance [n] m, force [n x 3] N   (the steady-window statistics' input)
+//   /sleep            only with solver.sleeping (absent: every particle awake): awake [N] u8,
+//                     quiet_time [N] s, moving [N] u8, bond_force [M x 3] N, contact_force
+//                     [P x 3] N, overlap [P] m (the last step's loads the wake checks read);
+//                     attributes steps_since_check, time_since_check, steps,
+//                     awake_particle_steps, sleeps, wakes
 // No random numbers are drawn during a run (size_jitter is used when the sheet is generated),
 // so there is no RNG state: the sheet is regenerated from the case and then overwritten.
 //
@@ -32,6 +37,7 @@
 #include "icedem/coupling/hull_coupling.hpp"
 #include "icedem/ice/bonds.hpp"
 #include "icedem/ice/particles.hpp"
+#include "icedem/ice/solver.hpp"
 #include "icedem/ship/motion.hpp"
 #include "results_writer.hpp"
 
@@ -73,6 +79,12 @@ struct Checkpoint {
   std::vector<std::uint32_t> offsets, neighbours;
   std::vector<ice::Vec3> tangential;
   std::vector<coupling::TangentialHistoryEntry> hull_springs;
+
+  // Sleeping ice (only with solver.sleeping).
+  bool sleeping = false;
+  ice::SleepState sleep;
+  std::vector<ice::Vec3> bond_force, contact_force;  ///< [M], [P] N, last step's loads
+  std::vector<double> overlap;                       ///< [P] m, last step's overlaps
 };
 
 /// DIR/checkpoint.h5

@@ -10,7 +10,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -173,6 +175,48 @@ TEST(Checkpoint, IntervalWritesWholeCheckpointsAndResumeMatches) {
   EXPECT_NEAR(cp->next_checkpoint, 1.2, 1e-9);
   runCase(c, dir / "split", 1, 0, cp);
   expectSameResults(dir / "full", dir / "split");
+}
+
+// With solver.sleeping the checkpoint also holds the sleep state and the last step's pair
+// loads the wake checks read (checkpoint.hpp /sleep); without them a resumed run would wake
+// other spheres than the uninterrupted one.
+TEST(Checkpoint, ResumeWithSleepingIceGivesBitwiseTheUninterruptedRun) {
+  ScratchDir dir;
+  const CaseConfig c =
+      loadCase(dir.write("tiny.toml", longerTinyCase()),
+               {"solver.sleeping=true", "solver.sleep_time=0.01", "solver.wake_distance=0.0"});
+  const auto full = runCase(c, dir / "full", 1);
+  ASSERT_TRUE(full.complete);
+  const auto& sleeping = full.summary["sleeping"];
+  ASSERT_GT(sleeping["sleeps"].get<long>(), 0) << "nothing fell asleep: the test tests nothing";
+  ASSERT_GT(sleeping["wakes"].get<long>(), 0) << "nothing was woken";
+  const long steps = full.summary["steps"].get<long>();
+  // A stop at which some spheres are asleep (0.3 m of the 3 m travel is wake-free ice).
+  long first = 0;
+  std::shared_ptr<Checkpoint> cp;
+  for (const long at : {3 * steps / 4 + 5, steps / 2 + 5, 7 * steps / 8 + 5}) {
+    fs::remove_all(dir / "split");
+    runCase(c, dir / "split", 2, at);
+    cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "split"));
+    ASSERT_TRUE(cp->sleeping);
+    const auto awake = std::count(cp->sleep.awake.begin(), cp->sleep.awake.end(), 1);
+    std::printf("[measured] stop at step %ld of %ld: %ld of %zu spheres awake\n", at, steps,
+                static_cast<long>(awake), cp->sleep.awake.size());
+    if (awake < static_cast<long>(cp->sleep.awake.size())) {
+      first = at;
+      break;
+    }
+  }
+  ASSERT_GT(first, 0) << "no stop caught a sphere asleep: the test would test nothing";
+  const auto rest = runCase(c, dir / "split", 1, 0, cp);
+  ASSERT_TRUE(rest.complete);
+  expectSameResults(dir / "full", dir / "split");  // incl. summary sleeping.*
+
+  // A checkpoint with a sleep state does not resume a case without sleeping.
+  runCase(c, dir / "again", 1, first);
+  cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "again"));
+  const CaseConfig awake = loadCase(dir.write("tiny.toml", longerTinyCase()), {});
+  EXPECT_THROW(runCase(awake, dir / "again", 1, 0, cp), InputError);
 }
 
 TEST(Checkpoint, MismatchedOrMissingCheckpointIsAnInputError) {

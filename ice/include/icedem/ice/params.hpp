@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -40,8 +41,15 @@ enum class Edge : std::uint8_t {
   Starboard /* y = -B/2 */
 };
 
+/// Port, starboard and far edges held; the entry edge x = 0 free (the ship comes in there).
+/// (A function, not an initializer list: GCC 12 gives a false -Wmaybe-uninitialized on that.)
+inline std::vector<Edge> defaultHeldEdges() {
+  static constexpr Edge kHeld[] = {Edge::Port, Edge::Starboard, Edge::Far};
+  return std::vector<Edge>(std::begin(kHeld), std::end(kHeld));
+}
+
 struct BoundaryParams {
-  std::vector<Edge> edges = {Edge::Port, Edge::Starboard, Edge::Far};
+  std::vector<Edge> edges = defaultHeldEdges();
   double width = kUnset;               ///< m; unset -> one particle diameter
   double vertical_stiffness = kUnset;  ///< k_v, N/m; unset -> the ice contact K_n
 };
