@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,8 +44,12 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 
-/// Wall-clock limit per entry [s]: issue 9 asks for 1 s; ASan+UBSan builds run ~3-10x slower.
+/// Limit per entry [s] on the child's CPU time (user + system): issue 9 asks for 1 s;
+/// ASan+UBSan builds run ~3-10x slower. CPU time, because the wall time of a child on a
+/// loaded 2-core CI machine (ctest -j 2) includes waiting for a core. A hang is still caught:
+/// the child is killed after kWallLimit of wall time.
 constexpr double kTimeLimit = kSanitized ? 10.0 : 1.0;
+constexpr double kWallLimit = 5.0 * kTimeLimit;
 
 const std::filesystem::path kCorpusDir =
     std::filesystem::path(ICEDEM_SOURCE_DIR) / "tests/bad_inputs";
@@ -100,7 +105,8 @@ std::string lower(std::string s) {
 struct ChildResult {
   bool timed_out = false;
   int status = 0;
-  double seconds = 0.0;
+  double seconds = 0.0;      ///< wall
+  double cpu_seconds = 0.0;  ///< user + system of the child
   std::string err;
 };
 
@@ -124,9 +130,14 @@ ChildResult runChild(std::vector<std::string> argv, const std::filesystem::path&
   EXPECT_EQ(rc, 0) << "posix_spawn " << argv[0];
   if (rc != 0) return r;
   for (;;) {
-    const pid_t w = waitpid(pid, &r.status, WNOHANG);
+    rusage ru{};
+    const pid_t w = wait4(pid, &r.status, WNOHANG, &ru);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (w == pid) break;
+    if (w == pid) {
+      r.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                      1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+      break;
+    }
     if (r.seconds > limit) {
       kill(pid, SIGKILL);
       waitpid(pid, &r.status, 0);
@@ -164,8 +175,8 @@ TEST_P(BadInput, FailsCleanlyAndNamesTheProblem) {
   for (const auto& a : argv) cmd << a << ' ';
   SCOPED_TRACE(cmd.str());
 
-  const ChildResult r = runChild(argv, scratch / "stderr.txt", kTimeLimit);
-  ASSERT_FALSE(r.timed_out) << "killed after " << kTimeLimit << " s; stderr:\n" << r.err;
+  const ChildResult r = runChild(argv, scratch / "stderr.txt", kWallLimit);
+  ASSERT_FALSE(r.timed_out) << "killed after " << kWallLimit << " s; stderr:\n" << r.err;
   ASSERT_FALSE(WIFSIGNALED(r.status)) << "died from signal " << WTERMSIG(r.status) << "; stderr:\n"
                                       << r.err;
   ASSERT_TRUE(WIFEXITED(r.status));
@@ -176,9 +187,10 @@ TEST_P(BadInput, FailsCleanlyAndNamesTheProblem) {
   for (const char* report : {"AddressSanitizer", "LeakSanitizer", "runtime error:"}) {
     EXPECT_EQ(r.err.find(report), std::string::npos) << "sanitizer report:\n" << r.err;
   }
-  EXPECT_LE(r.seconds, kTimeLimit);
+  EXPECT_LE(r.cpu_seconds, kTimeLimit) << "CPU seconds (wall " << r.seconds << " s)";
   std::cerr << "[measured] " << e.name << ": exit " << WEXITSTATUS(r.status) << " in "
-            << static_cast<int>(r.seconds * 1e3) << " ms\n";
+            << static_cast<int>(r.cpu_seconds * 1e3) << " ms CPU, "
+            << static_cast<int>(r.seconds * 1e3) << " ms wall\n";
 }
 
 std::string entryName(const ::testing::TestParamInfo<Entry>& info) {
