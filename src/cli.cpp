@@ -66,6 +66,7 @@ int runCliImpl(int argc, char** argv, const CommandRegistrar* extra) {
   app.add_flag("-q,--quiet", g.quiet, "only warnings and errors, no progress line");
   app.add_flag("-v,--verbose", g.verbose, "debug messages");
   app.add_option("--threads", g.threads, "worker threads (0: solver.threads / all cores)")
+      ->check(integerAtLeast(0))
       ->check(CLI::Range(0, 4096));
   app.footer(
       "Run `icedem <command> --help` for the options of a command. Global flags: --json, "

@@ -47,8 +47,8 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       app.add_subcommand("bench", "Time the simulation step on a case (particle-steps/s)");
   cmd->add_option("case", args->case_file,
                   "Case file (default: assets/cases/snow_dragon.toml of this source tree)");
-  cmd->add_option("--steps", args->steps, "Timed steps")->check(numberAbove(0.0, false));
-  cmd->add_option("--warmup", args->warmup, "Untimed steps first")->check(numberAbove(0.0, true));
+  cmd->add_option("--steps", args->steps, "Timed steps")->check(integerAtLeast(1));
+  cmd->add_option("--warmup", args->warmup, "Untimed steps first")->check(integerAtLeast(0));
   cmd->add_option("--set", args->overrides, "Override a case key")->take_all();
   cmd->add_option("--from", args->from_dir,
                   "Start from the run state in DIR/checkpoint.h5 instead of a case");
