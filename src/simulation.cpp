@@ -307,6 +307,10 @@ struct Simulation::Impl {
       throw mismatch(
           fmt::format("its time step {:.9g} s differs from this case's {:.9g} s", cp.dt, dt));
     }
+    if (cp.sleeping != config.solver.sleeping) {
+      throw mismatch(cp.sleeping ? "it holds a sleep state, the case has solver.sleeping = false"
+                                 : "it has no sleep state, the case has solver.sleeping = true");
+    }
     if (cp.git_commit != git_commit) {
       spdlog::warn(
           "resuming a checkpoint of commit {} with commit {}: the results may differ from an "
@@ -338,10 +342,6 @@ struct Simulation::Impl {
       writer = std::make_unique<ResultsWriter>(dir, cp.cursor);
     } catch (const std::exception& e) {
       throw mismatch(e.what());
-    }
-    if (cp.sleeping != config.solver.sleeping) {
-      throw mismatch(cp.sleeping ? "it holds a sleep state, the case has solver.sleeping = false"
-                                 : "it has no sleep state, the case has solver.sleeping = true");
     }
     if (cp.sleeping) {
       try {

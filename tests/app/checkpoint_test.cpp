@@ -208,15 +208,14 @@ TEST(Checkpoint, ResumeWithSleepingIceGivesBitwiseTheUninterruptedRun) {
     }
   }
   ASSERT_GT(first, 0) << "no stop caught a sphere asleep: the test would test nothing";
+  // A checkpoint with a sleep state does not resume a case without sleeping (refused before
+  // anything in the run directory is touched).
+  const CaseConfig awake = loadCase(dir.write("tiny.toml", longerTinyCase()), {});
+  EXPECT_THROW(runCase(awake, dir / "split", 1, 0, cp), InputError);
+
   const auto rest = runCase(c, dir / "split", 1, 0, cp);
   ASSERT_TRUE(rest.complete);
   expectSameResults(dir / "full", dir / "split");  // incl. summary sleeping.*
-
-  // A checkpoint with a sleep state does not resume a case without sleeping.
-  runCase(c, dir / "again", 1, first);
-  cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "again"));
-  const CaseConfig awake = loadCase(dir.write("tiny.toml", longerTinyCase()), {});
-  EXPECT_THROW(runCase(awake, dir / "again", 1, 0, cp), InputError);
 }
 
 TEST(Checkpoint, MismatchedOrMissingCheckpointIsAnInputError) {
