@@ -32,17 +32,7 @@ namespace {
 
 using testing::ScratchDir;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using testing::kSanitized;
 
 /// Limit per entry [s] on the child's CPU time (user + system): issue 9 asks for 1 s;
 /// ASan+UBSan builds run ~3-10x slower. CPU time, because the wall time of a child on a

@@ -284,7 +284,10 @@ bool waitFor(const fs::path& file, double seconds) {
 /// A run long enough (many seconds) to be interrupted: 8 m of travel at 2 m/s.
 std::string interruptibleCase() {
   std::string text = tinyCase();
-  text.replace(text.find("travel = 1.2"), 12, "travel = 7.0");
+  // Long enough in wall time for kills at random moments between checkpoints; ASan builds
+  // are ~4x slower, so a shorter run lasts as long there.
+  text.replace(text.find("travel = 1.2"), 12,
+               testing::kSanitized ? "travel = 2.5" : "travel = 7.0");
   return text + "checkpoint_interval = 0.25\n";
 }
 

@@ -10,6 +10,19 @@
 
 namespace icedem::app::testing {
 
+/// True in an ASan build (3-10x slower): tests of long runs shorten them there.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 /// A fresh folder under the system temp dir, removed with the object.
 class ScratchDir {
  public:
