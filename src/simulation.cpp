@@ -581,6 +581,8 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
   out["threads"] = threads;
   out["travel"] = travel();
   out["output_dir"] = dir.string();
+  out["icedem_version"] = icedem_version;  // as results.h5's root attributes
+  out["git_commit"] = git_commit;
 
   // Steady phase (DESIGN §7): default window from the bow length, overridable.
   const SteadyWindow window = resolveSteadyWindow(

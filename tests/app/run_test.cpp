@@ -14,6 +14,7 @@
 
 #include "cli.hpp"
 #include "test_util.hpp"
+#include "version.hpp"
 
 extern char** environ;
 
@@ -84,6 +85,10 @@ TEST(Run, OutputContract) {
   }
   EXPECT_TRUE(s["complete"].get<bool>());
   EXPECT_EQ(s["threads"].get<int>(), 2);
+  // The code version, as in results.h5 (the brief: output files record the code version).
+  EXPECT_EQ(s["git_commit"].get<std::string>(), std::string(git_commit));
+  EXPECT_EQ(s["icedem_version"].get<std::string>(), std::string(icedem_version));
+  EXPECT_FALSE(s["git_commit"].get<std::string>().empty());
   const double dt = s["time_step"].get<double>();
   EXPECT_GT(dt, 1e-5);
   EXPECT_LT(dt, 1e-4);  // [4], [5] for 0.6 m spheres and the default bond: 47 us
