@@ -77,9 +77,13 @@ ship::Particulars checkedParticulars(const CaseConfig& c, const ship::LoadedHull
 
 /// The output directory (default runs/<case name>), created before the sheet is generated so
 /// that an unwritable one fails at once. Throws InputError.
+/// -o DIR, else runs/<case name>.
+std::filesystem::path outputDirOf(const CaseConfig& c, const RunOptions& o) {
+  return o.output_dir.empty() ? std::filesystem::path("runs") / c.name : o.output_dir;
+}
+
 std::filesystem::path createOutputDir(const CaseConfig& c, const RunOptions& o) {
-  std::filesystem::path dir =
-      o.output_dir.empty() ? std::filesystem::path("runs") / c.name : o.output_dir;
+  std::filesystem::path dir = outputDirOf(c, o);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {
@@ -426,8 +430,21 @@ struct Simulation::Impl {
   nlohmann::json summary(bool complete, double wall) const;
 };
 
-Simulation::Simulation(const CaseConfig& config, const RunOptions& options)
-    : impl_(std::make_unique<Impl>(config, options)) {}
+Simulation::Simulation(const CaseConfig& config, const RunOptions& options) {
+  const std::filesystem::path dir = outputDirOf(config, options);
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(dir, ec);
+  try {
+    impl_ = std::make_unique<Impl>(config, options);
+  } catch (...) {
+    // A case refused during setup (e.g. an unstable time step, found once the sheet exists)
+    // leaves no empty output directory behind; a directory that was there is left alone.
+    if (!existed && std::filesystem::is_directory(dir, ec) && std::filesystem::is_empty(dir, ec)) {
+      std::filesystem::remove(dir, ec);
+    }
+    throw;
+  }
+}
 Simulation::~Simulation() = default;
 
 void Simulation::step() {

@@ -131,6 +131,14 @@ TEST(Run, TimeStepAboveTheLimitIsRefused) {
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("time.step"), std::string::npos) << err;
   EXPECT_NE(err.find("allow_unstable"), std::string::npos) << err;
+  // Refused after the sheet was generated: no empty output directory is left behind ...
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  // ... but a directory that was there before stays, with what it holds.
+  dir.write("kept/notes.txt", "mine");
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(run({"run", case_file.string(), "-o", (dir / "kept").string()}), 2);
+  ::testing::internal::GetCapturedStderr();
+  EXPECT_TRUE(std::filesystem::exists(dir / "kept" / "notes.txt"));
 }
 
 TEST(Run, ShipWiderThanTheIceIsRefused) {
