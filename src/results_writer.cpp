@@ -62,11 +62,7 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const CaseConfig& config)
   fr_mode_ds_.setAttribute("unit", "0 tensile, 1 shear");
   fr_position_ds_ = series(fracture_, "position", 3, "m");
 
-  for (auto* v : {&load_time_, &load_distance_, &load_contacts_, &fracture_time_})
-    v->reserve(kBufferRows);
-  for (auto* v : {&load_force_, &load_moment_, &fracture_position_}) v->reserve(3 * kBufferRows);
-  fracture_bond_.reserve(kBufferRows);
-  fracture_mode_.reserve(kBufferRows);
+  reserveBuffers();
   h5_.flush();
 }
 
@@ -128,11 +124,7 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const Cursor& cursor)
                           g.contains("floe"), intact_.contains(name)});
   }
 
-  for (auto* v : {&load_time_, &load_distance_, &load_contacts_, &fracture_time_})
-    v->reserve(kBufferRows);
-  for (auto* v : {&load_force_, &load_moment_, &fracture_position_}) v->reserve(3 * kBufferRows);
-  fracture_bond_.reserve(kBufferRows);
-  fracture_mode_.reserve(kBufferRows);
+  reserveBuffers();
   h5_.flush();
   writeXdmf();
 }
@@ -143,6 +135,14 @@ ResultsWriter::~ResultsWriter() {
   } catch (const std::exception& e) {
     spdlog::error("closing {}: {}", file_.string(), e.what());
   }
+}
+
+void ResultsWriter::reserveBuffers() {
+  for (auto* v : {&load_time_, &load_distance_, &load_contacts_, &fracture_time_})
+    v->reserve(kBufferRows);
+  for (auto* v : {&load_force_, &load_moment_, &fracture_position_}) v->reserve(3 * kBufferRows);
+  fracture_bond_.reserve(kBufferRows);
+  fracture_mode_.reserve(kBufferRows);
 }
 
 void ResultsWriter::appendLoad(double time, double distance, const Eigen::Vector3d& force,

@@ -89,6 +89,7 @@ class ResultsWriter {
     bool has_floe;
     bool has_intact;
   };
+  void reserveBuffers();  ///< the row buffers to kBufferRows rows (both constructors)
   void writeLoads();
   void writeFractures();
   void writeXdmf() const;

@@ -243,7 +243,8 @@ TEST(Checkpoint, MismatchedOrMissingCheckpointIsAnInputError) {
 
 // ---- the CLI process: SIGTERM and kill -9 ----
 
-pid_t spawn(std::vector<std::string> args, const fs::path& log) {
+/// Starts icedem with `args`, stderr to `log`, stdout to `out` (default: discarded).
+pid_t spawn(std::vector<std::string> args, const fs::path& log, const fs::path& out = "/dev/null") {
   args.insert(args.begin(), ICEDEM_BINARY);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -251,7 +252,7 @@ pid_t spawn(std::vector<std::string> args, const fs::path& log) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, ICEDEM_BINARY, &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
@@ -380,21 +381,11 @@ TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
   runCase(c, dir / "run", 1, 4000);  // stopped: checkpoint at step 4000, hull in the ice
   const auto before = fs::last_write_time(dir / "run" / "results.h5");
   const auto log = dir / "bench.json";
-  {
-    std::vector<std::string> args = {ICEDEM_BINARY, "bench", "--from",   (dir / "run").string(),
-                                     "--steps",     "50",    "--warmup", "0",
-                                     "--json"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, ICEDEM_BINARY, &fa, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&fa);
-    ASSERT_EQ(waitExit(pid), 0);
-  }
+  ASSERT_EQ(waitExit(spawn({"bench", "--from", (dir / "run").string(), "--steps", "50", "--warmup",
+                            "0", "--json"},
+                           dir / "bench.log", log)),
+            0)
+      << slurp(dir / "bench.log");
   const auto j = nlohmann::json::parse(slurp(log));
   EXPECT_EQ(j["start"], "checkpoint");
   const double dt = j["time_step"].get<double>();
