@@ -18,7 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
-constexpr std::int64_t kFormat = 1;
+// 2: /contacts/overlap (was /sleep/overlap, written only with sleeping; without it a contact
+//    ending at the first resumed step kept its spring), /sleep/external_force.
+constexpr std::int64_t kFormat = 2;
 
 std::span<const double> flat(const std::vector<Vector3d>& v) {
   return {v.empty() ? nullptr : v.data()->data(), 3 * v.size()};
@@ -180,6 +182,7 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
     g.write<std::uint32_t>("offsets", c.offsets);
     g.write<std::uint32_t>("neighbours", c.neighbours);
     g.write<double>("tangential", flat(c.tangential), 3);
+    g.write<double>("overlap", c.overlap);
 
     const std::size_t h = c.hull_springs.size();
     std::vector<std::uint32_t> particle(h), a(h), bb(h);
@@ -209,9 +212,9 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
       g.write<std::uint8_t>("awake", s.awake);
       g.write<double>("quiet_time", s.quiet_time);
       g.write<std::uint8_t>("moving", s.moving);
+      g.write<double>("external_force", flat(s.external_force), 3);
       g.write<double>("bond_force", flat(c.bond_force), 3);
       g.write<double>("contact_force", flat(c.contact_force), 3);
-      g.write<double>("overlap", c.overlap);
       g.setAttribute("steps_since_check", static_cast<std::int64_t>(s.steps_since_check));
       g.setAttribute("time_since_check", s.time_since_check);
       g.setAttribute("steps", static_cast<std::int64_t>(s.steps));
@@ -311,6 +314,7 @@ Checkpoint readCheckpoint(const fs::path& dir) {
   const std::size_t pairs = r.rows("contacts/neighbours");
   c.neighbours = r.read<std::uint32_t>("contacts/neighbours", pairs, 0);
   c.tangential = r.vec3("contacts/tangential", pairs);
+  c.overlap = r.read<double>("contacts/overlap", pairs, 0);
 
   const std::size_t h = r.rows("hull_contacts/particle");
   const auto particle = r.read<std::uint32_t>("hull_contacts/particle", h, 0);
@@ -338,9 +342,9 @@ Checkpoint readCheckpoint(const fs::path& dir) {
     s.awake = r.read<std::uint8_t>("sleep/awake", n, 0);
     s.quiet_time = r.read<double>("sleep/quiet_time", n, 0);
     s.moving = r.read<std::uint8_t>("sleep/moving", n, 0);
+    s.external_force = r.vec3("sleep/external_force", n);
     c.bond_force = r.vec3("sleep/bond_force", m);
     c.contact_force = r.vec3("sleep/contact_force", pairs);
-    c.overlap = r.read<double>("sleep/overlap", pairs, 0);
     const auto count = [&](const char* name) {
       return static_cast<std::uint64_t>(r.integer("sleep", name));
     };

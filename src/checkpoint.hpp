@@ -2,7 +2,7 @@
 // `icedem run --resume DIR`), enough to continue it bitwise as if it had never stopped.
 //
 // checkpoint.h5
-//   /                 attributes format (1), icedem_version, git_commit, case_toml (the resolved
+//   /                 attributes format (2), icedem_version, git_commit, case_toml (the resolved
 //                     case), case_name, time, steps, dt, last_step, tensile, shear, next_load,
 //                     next_snapshot, next_checkpoint, wall_seconds, load_rows, fracture_rows,
 //                     snapshots (the results.h5 cursor), interval_* (the open load interval)
@@ -12,13 +12,14 @@
 //             (x y z w); radius [N] m (checked against the regenerated sheet)
 //   /bonds/intact [M] u8, normal_force [M], shear_force [M x 3], twist_moment [M],
 //         bend_moment [M x 3], normal [M x 3], sigma_max [M], tau_max [M]
-//   /contacts/built_at [N x 3], offsets [N+1], neighbours [P], tangential [P x 3]
-//             (the ice-ice Verlet list and its tangential springs)
+//   /contacts/built_at [N x 3], offsets [N+1], neighbours [P], tangential [P x 3], overlap
+//             [P] m (the ice-ice Verlet list, its tangential springs and last overlaps)
 //   /hull_contacts/particle [H], kind [H], a [H], b [H], spring [H x 3]
 //   /loads/distance [n] m, force [n x 3] N   (the steady-window statistics' input)
 //   /sleep            only with solver.sleeping (absent: every particle awake): awake [N] u8,
-//                     quiet_time [N] s, moving [N] u8, bond_force [M x 3] N, contact_force
-//                     [P x 3] N, overlap [P] m (the last step's loads the wake checks read);
+//                     quiet_time [N] s, moving [N] u8, external_force [N x 3] N (F_ext of the
+//                     wake test), bond_force [M x 3] N, contact_force [P x 3] N (the last
+//                     step's loads the wake checks read);
 //                     attributes steps_since_check, time_since_check, steps,
 //                     awake_particle_steps, sleeps, wakes
 // No random numbers are drawn during a run (size_jitter is used when the sheet is generated),
@@ -78,13 +79,13 @@ struct Checkpoint {
   std::vector<ice::Vec3> built_at;
   std::vector<std::uint32_t> offsets, neighbours;
   std::vector<ice::Vec3> tangential;
+  std::vector<double> overlap;  ///< [P] m, last step's overlaps
   std::vector<coupling::TangentialHistoryEntry> hull_springs;
 
   // Sleeping ice (only with solver.sleeping).
   bool sleeping = false;
   ice::SleepState sleep;
   std::vector<ice::Vec3> bond_force, contact_force;  ///< [M], [P] N, last step's loads
-  std::vector<double> overlap;                       ///< [P] m, last step's overlaps
 };
 
 /// DIR/checkpoint.h5

@@ -278,13 +278,13 @@ struct Simulation::Impl {
     cp.offsets.assign(nl.offsets().begin(), nl.offsets().end());
     cp.neighbours.assign(nl.neighbours().begin(), nl.neighbours().end());
     cp.tangential = ice.contactState().tangential;
+    cp.overlap = ice.contactState().overlap;
     cp.hull_springs = coupling->tangentialHistory();
     cp.sleeping = config.solver.sleeping;
     if (cp.sleeping) {
       cp.sleep = ice.sleepState();
       cp.bond_force.assign(ice.lastBondForces().begin(), ice.lastBondForces().end());
       cp.contact_force.assign(ice.lastContactForces().begin(), ice.lastContactForces().end());
-      cp.overlap = ice.contactState().overlap;
     }
     return cp;
   }
@@ -342,7 +342,7 @@ struct Simulation::Impl {
     ice.bondState() = cp.bonds;
     ice.setLastStep(cp.last_step);
     try {
-      ice.restoreContacts(cp.built_at, cp.offsets, cp.neighbours, cp.tangential);
+      ice.restoreContacts(cp.built_at, cp.offsets, cp.neighbours, cp.tangential, cp.overlap);
       writer = std::make_unique<ResultsWriter>(dir, cp.cursor);
     } catch (const std::exception& e) {
       throw mismatch(e.what());
@@ -350,7 +350,7 @@ struct Simulation::Impl {
     if (cp.sleeping) {
       try {
         ice.restoreSleepState(cp.sleep);
-        ice.restoreLastLoads(cp.bond_force, cp.contact_force, cp.overlap);
+        ice.restoreLastLoads(cp.bond_force, cp.contact_force);
       } catch (const std::exception& e) {
         throw mismatch(e.what());
       }

@@ -164,6 +164,7 @@ void IceSolver::initialise(Scene scene) {
   sleep_.awake.assign(n, 1);
   sleep_.quiet_time.assign(n, 0.0);
   sleep_.moving.assign(n, 0);
+  sleep_.external_force.assign(n, Vec3::Zero());
   awake_count_ = n;
   rebuildContacts();
 }
@@ -287,10 +288,14 @@ TimeStepLimit IceSolver::stableTimeStep(double step_fraction) const {
 // Neighbours
 
 void IceSolver::rebuildContacts() {
-  // Keep the old list to carry the tangential histories over to the same pairs.
+  // Keep the old list to carry the contact state over to the same pairs: the tangential
+  // springs, the last overlaps (a pair touching before the rebuild clears its spring when it
+  // separates) and the last forces (the frozen loads between sleepers, read by the wake test).
   old_offsets_.assign(neighbours_.offsets().begin(), neighbours_.offsets().end());
   old_neighbours_.assign(neighbours_.neighbours().begin(), neighbours_.neighbours().end());
   std::swap(old_tangential_, contacts_.tangential);
+  std::swap(old_overlap_, contacts_.overlap);
+  std::swap(old_contact_force_, contact_force_);
   neighbours_.build(state_.position, model_.radius, skin_, threads_);
   installContactPairs(true);
 }
@@ -298,32 +303,32 @@ void IceSolver::rebuildContacts() {
 void IceSolver::restoreContacts(std::span<const Vec3> built_at,
                                 std::span<const std::uint32_t> offsets,
                                 std::span<const std::uint32_t> neighbours,
-                                std::span<const Vec3> tangential) {
-  if (built_at.size() != model_.size() || tangential.size() != neighbours.size()) {
+                                std::span<const Vec3> tangential, std::span<const double> overlap) {
+  if (built_at.size() != model_.size() || tangential.size() != neighbours.size() ||
+      overlap.size() != neighbours.size()) {
     throw std::invalid_argument("contact restore: " + std::to_string(built_at.size()) +
                                 " positions for " + std::to_string(model_.size()) + " particles, " +
-                                std::to_string(tangential.size()) + " histories for " +
+                                std::to_string(tangential.size()) + " histories and " +
+                                std::to_string(overlap.size()) + " overlaps for " +
                                 std::to_string(neighbours.size()) + " pairs");
   }
   neighbours_.restore(built_at, offsets, neighbours, skin_);
   installContactPairs(false);
   std::copy(tangential.begin(), tangential.end(), contacts_.tangential.begin());
+  std::copy(overlap.begin(), overlap.end(), contacts_.overlap.begin());
 }
 
 void IceSolver::restoreLastLoads(std::span<const Vec3> bond_force,
-                                 std::span<const Vec3> contact_force,
-                                 std::span<const double> overlap) {
-  if (bond_force.size() != bond_force_.size() || contact_force.size() != contact_force_.size() ||
-      overlap.size() != contacts_.overlap.size()) {
-    throw std::invalid_argument(
-        "last loads restore: " + std::to_string(bond_force.size()) + "/" +
-        std::to_string(contact_force.size()) + "/" + std::to_string(overlap.size()) +
-        " bond forces/contact forces/overlaps for " + std::to_string(bond_force_.size()) +
-        " bonds and " + std::to_string(contact_force_.size()) + " pairs");
+                                 std::span<const Vec3> contact_force) {
+  if (bond_force.size() != bond_force_.size() || contact_force.size() != contact_force_.size()) {
+    throw std::invalid_argument("last loads restore: " + std::to_string(bond_force.size()) + "/" +
+                                std::to_string(contact_force.size()) +
+                                " bond forces/contact forces for " +
+                                std::to_string(bond_force_.size()) + " bonds and " +
+                                std::to_string(contact_force_.size()) + " pairs");
   }
   std::copy(bond_force.begin(), bond_force.end(), bond_force_.begin());
   std::copy(contact_force.begin(), contact_force.end(), contact_force_.begin());
-  std::copy(overlap.begin(), overlap.end(), contacts_.overlap.begin());
 }
 
 void IceSolver::installContactPairs(bool carry_history) {
@@ -336,6 +341,8 @@ void IceSolver::installContactPairs(bool carry_history) {
   reserveFor(contacts_.pairs, count);
   reserveFor(contacts_.tangential, count);  // (swapped with old_tangential_ at every rebuild)
   reserveFor(old_tangential_, count);
+  reserveFor(old_overlap_, count);
+  reserveFor(old_contact_force_, count);
   reserveFor(contacts_.overlap, count);
   reserveFor(contacts_.normal_force, count);
   reserveFor(contact_force_, count);
@@ -345,7 +352,7 @@ void IceSolver::installContactPairs(bool carry_history) {
   contacts_.tangential.assign(count, Vec3::Zero());
   contacts_.overlap.assign(count, 0.0);
   contacts_.normal_force.assign(count, 0.0);
-  contact_force_.resize(count);
+  contact_force_.assign(count, Vec3::Zero());
   contact_torque_i_.resize(count);
   contact_torque_j_.resize(count);
   const bool carry = carry_history && old_offsets_.size() == static_cast<std::size_t>(n) + 1;
@@ -360,7 +367,10 @@ void IceSolver::installContactPairs(bool carry_history) {
       const auto last = old_neighbours_.begin() + old_offsets_[i + 1];
       const auto it = std::lower_bound(first, last, j);
       if (it != last && *it == j) {
-        contacts_.tangential[k] = old_tangential_[it - old_neighbours_.begin()];
+        const auto q = it - old_neighbours_.begin();
+        contacts_.tangential[k] = old_tangential_[q];
+        contacts_.overlap[k] = old_overlap_[q];
+        contact_force_[k] = old_contact_force_[q];
       }
     }
   });
@@ -379,6 +389,7 @@ void IceSolver::setSleeping(const SleepParams& p) {
   sleep_.awake.assign(n, 1);
   sleep_.quiet_time.assign(n, 0.0);
   sleep_.moving.assign(n, 0);
+  sleep_.external_force.assign(n, Vec3::Zero());
   awake_count_ = n;
   lists_dirty_ = true;
   if (!p.enabled || n == 0) {
@@ -454,6 +465,12 @@ void IceSolver::restoreSleepState(const SleepState& s) {
        << " particles";
     throw std::invalid_argument(os.str());
   }
+  if (s.external_force.size() != n) {
+    std::ostringstream os;
+    os << "sleep state: external_force has " << s.external_force.size()
+       << " entries, the sheet has " << n << " particles";
+    throw std::invalid_argument(os.str());
+  }
   sleep_ = s;
   awake_count_ = 0;
   for (const std::uint8_t a : sleep_.awake) awake_count_ += a ? 1 : 0;
@@ -488,6 +505,31 @@ void IceSolver::wake(std::uint32_t i) {
   lists_dirty_ = true;
 }
 
+Vec3 IceSolver::pairForce(std::uint32_t a) const {
+  Vec3 f = Vec3::Zero();
+  const std::uint8_t* intact = bond_state_.intact.data();
+  for (std::uint32_t k = bond_inc_offset_[a]; k < bond_inc_offset_[a + 1]; ++k) {
+    const std::uint32_t b = bond_inc_[k] & kIdMask;
+    if (!intact[b]) continue;
+    if (bond_inc_[k] & kSideJ) {
+      f -= bond_force_[b];
+    } else {
+      f += bond_force_[b];
+    }
+  }
+  const double* overlap = contacts_.overlap.data();
+  for (std::uint32_t k = contact_inc_offset_[a]; k < contact_inc_offset_[a + 1]; ++k) {
+    const std::uint32_t p = contact_inc_[k] & kIdMask;
+    if (overlap[p] <= 0.0) continue;
+    if (contact_inc_[k] & kSideJ) {
+      f -= contact_force_[p];
+    } else {
+      f += contact_force_[p];
+    }
+  }
+  return f;
+}
+
 // Wake/sleep decisions at the start of a step (positions x_n, half-step velocities
 // v_{n-1/2}), serial in index order: deterministic and independent of the thread count.
 void IceSolver::updateSleep() {
@@ -508,6 +550,12 @@ void IceSolver::updateSleep() {
     return g2 > 0.0 && f.squaredNorm() > mass[a] * mass[a] * g2;
   };
 
+  // Net force on a sleeper now: its pair loads (last step's; pairs between two sleepers keep
+  // their frozen loads) plus the external force it had when it fell asleep (gravity,
+  // buoyancy, drag, boundary: functions of its frozen position and velocity).
+  const Vec3* external = sleep_.external_force.data();
+  auto net_loaded = [&](std::uint32_t a) { return loaded(a, pairForce(a) + external[a]); };
+
   // 1. Every step: the frontier (pairs with exactly one awake end at the last list build;
   //    the awake set has not changed since). Waking is idempotent, a woken sphere has
   //    v = ω = 0, so waking during the scan is the same as waking after it.
@@ -517,14 +565,14 @@ void IceSolver::updateSleep() {
     const auto [i, j] = bond_model_.pairs[b];
     if (awake[i] && awake[j]) continue;
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
-    if (fast(other) || loaded(sleeper, bond_force_[b])) wake(sleeper);  // (last step's load)
+    if (fast(other) || net_loaded(sleeper)) wake(sleeper);
   }
   const double* overlap = contacts_.overlap.data();
   for (const std::uint32_t p : frontier_contacts_) {
     const auto [i, j] = contacts_.pairs[p];
     if (awake[i] && awake[j]) continue;
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
-    if (fast(other) || (overlap[p] > 0.0 && loaded(sleeper, contact_force_[p]))) {
+    if (fast(other) || (overlap[p] > 0.0 && net_loaded(sleeper))) {
       wake(sleeper);
       continue;
     }
@@ -556,7 +604,8 @@ void IceSolver::updateSleep() {
     }
     moving[i] = 0;
     if (quiet[i] < sp.quiet_time) continue;
-    awake[i] = 0;  // asleep: frozen where it is
+    awake[i] = 0;                                               // asleep: frozen where it is
+    sleep_.external_force[i] = state_.force[i] - pairForce(i);  // last step's
     v[i].setZero();
     w[i].setZero();
     damp_velocity_[i].setZero();

@@ -1,5 +1,5 @@
 // Unit tests of ice/src/solver.cpp: time step [4], [5], determinism across thread counts,
-// internal-force balance, contact-history carry-over, check(), input errors.
+// internal-force balance, contact-history carry-over, checkpoint restore, check(), input errors.
 #include "icedem/ice/solver.hpp"
 
 #include <gtest/gtest.h>
@@ -129,6 +129,47 @@ TEST(Solver, TangentialHistorySurvivesARebuild) {
   s.beginStep();
   EXPECT_EQ(s.neighbourList().builds(), builds + 1);
   EXPECT_DOUBLE_EQ(s.contactState().tangential[0].norm(), xi_before);
+}
+
+// A checkpoint restore (the state, bond state, last step and restoreContacts) continues
+// bitwise at every step, including the step at which a contact ends: its spring is cleared
+// only if the restored overlap says it was touching (without the overlaps, a contact ending
+// at the first resumed step kept a stale spring for its next touch).
+TEST(Solver, RestoredStateContinuesBitwiseThroughTheEndOfAContact) {
+  IceParams p;
+  p.gravity = 0.0;
+  p.water.enabled = false;
+  const auto scene = [&] {
+    Scene sc = twoSpheres(p, 0.3, -0.01, 0.0);    // overlapping by 1 cm: they push apart
+    sc.state.velocity[1] = Vec3(0.0, 0.05, 0.0);  // sliding: a tangential spring builds
+    return sc;
+  };
+  IceSolver a(p, scene());
+  const double dt = 1e-4;
+  std::vector<BondBreak> br;
+  int ended = 0;
+  for (int k = 0; k < 400; ++k) {
+    IceSolver b(p, scene());
+    b.state() = a.state();
+    b.bondState() = a.bondState();
+    b.setLastStep(a.lastStep());
+    const auto& nl = a.neighbourList();
+    b.restoreContacts(nl.builtAt(), nl.offsets(), nl.neighbours(), a.contactState().tangential,
+                      a.contactState().overlap);
+    const bool touching = !a.contactState().overlap.empty() && a.contactState().overlap[0] > 0.0;
+    a.step(dt, k * dt, br);
+    b.step(dt, k * dt, br);
+    const bool now = !a.contactState().overlap.empty() && a.contactState().overlap[0] > 0.0;
+    if (touching && !now) ++ended;
+    ASSERT_EQ(a.contactState().tangential.size(), b.contactState().tangential.size()) << k;
+    for (std::size_t q = 0; q < a.contactState().tangential.size(); ++q)
+      ASSERT_EQ(a.contactState().tangential[q], b.contactState().tangential[q]) << k;
+    for (std::uint32_t i = 0; i < 2; ++i) {
+      ASSERT_EQ(a.state().position[i], b.state().position[i]) << k;
+      ASSERT_EQ(a.state().velocity[i], b.state().velocity[i]) << k;
+    }
+  }
+  EXPECT_EQ(ended, 1);  // the step that matters was covered
 }
 
 TEST(Solver, CheckReportsNaNAndDeepOverlap) {

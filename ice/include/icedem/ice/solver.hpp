@@ -48,11 +48,15 @@
 //   quiet time T_q, and whose centre is outside the wake region. Never: kFixed particles.
 //   Wake (every step, in beginStep, over the frontier pairs with exactly one sleeping end):
 //   an awake bonded or Verlet-list neighbour moving faster than 2 v_s (or spinning faster
-//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), a bond or contact
-//   force on it (the last step's, from its awake neighbour) above its own weight m g -- it
-//   would accelerate at more than g: the quasi-static loading the speed test misses -- or a
-//   new contact (the pair touches now and did not at the last contact update). Every K
-//   steps: a sleeping centre inside the wake region = the hull's world AABB (setWakeRegion)
+//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), a net force on it
+//   above its own weight m g -- it would accelerate at more than g: the quasi-static loading
+//   the speed test misses -- or a new contact (the pair touches now and did not at the last
+//   contact update). The net force is F = Σ pair loads (the last step's; pairs between two
+//   sleepers keep their frozen loads) + F_ext, the external force (gravity, buoyancy, drag,
+//   boundary springs) it had when it fell asleep, constant while it is frozen. So a static
+//   load in equilibrium when it fell asleep (the ship's push carried through an edge-held
+//   intact sheet: kN per bond, net force ≈ 0) does not wake it; a change of the loads does.
+//   Every K steps: a sleeping centre inside the wake region = the hull's world AABB (setWakeRegion)
 //   grown by the wake distance. A woken particle restarts with v = ω = 0, its timer at 0.
 // Derived defaults (resolved by setSleeping; m̄, r̄ the mean particle mass and radius):
 //   v_s = g √(m̄ / K_n): a sphere hitting a resting neighbour at v_s compresses the contact
@@ -147,6 +151,7 @@ struct SleepState {
   std::uint64_t awake_particle_steps = 0;  ///< Σ over steps of the awake count
   std::uint64_t sleeps = 0;                ///< particles put to sleep
   std::uint64_t wakes = 0;                 ///< particles woken
+  std::vector<Vec3> external_force;        ///< [N] N, F_ext when it fell asleep (file header)
 };
 
 /// Axis-aligned box, world frame, m (the wake region before growing). Empty when lo > hi.
@@ -203,21 +208,23 @@ class IceSolver {
 
   // ---- checkpoints (the rest of the state is state(), bondState() and lastStep()) ----
   /// Restores the Verlet list as saved from neighbourList() (builtAt, offsets, neighbours)
-  /// with its contact histories contactState().tangential [P], so that a resumed run rebuilds
-  /// at the same steps and carries the same springs as the uninterrupted one.
+  /// with its contact state: the springs contactState().tangential [P] and the last step's
+  /// overlaps contactState().overlap [P] (m; a pair whose overlap was > 0 clears its spring
+  /// when it separates), so that a resumed run rebuilds at the same steps and carries the
+  /// same springs as the uninterrupted one.
   /// Throws std::invalid_argument when the arrays do not fit this sheet.
   void restoreContacts(std::span<const Vec3> built_at, std::span<const std::uint32_t> offsets,
-                       std::span<const std::uint32_t> neighbours, std::span<const Vec3> tangential);
+                       std::span<const std::uint32_t> neighbours, std::span<const Vec3> tangential,
+                       std::span<const double> overlap);
   /// Sets lastStep() (s): the interval the first incremental update after a restore spans.
   void setLastStep(double dt) { dt_prev_ = dt; }
   /// The last step's pair loads that the next step's wake checks read (sleeping on): force
-  /// on i of each bond [M] and of each Verlet pair [P], N. With contactState().overlap [P]
-  /// they complete a checkpoint of sleeping ice.
+  /// on i of each bond [M] and of each Verlet pair [P], N. With sleepState() they complete
+  /// a checkpoint of sleeping ice.
   std::span<const Vec3> lastBondForces() const { return bond_force_; }
   std::span<const Vec3> lastContactForces() const { return contact_force_; }
   /// Puts them back (after restoreContacts). Throws std::invalid_argument on a size mismatch.
-  void restoreLastLoads(std::span<const Vec3> bond_force, std::span<const Vec3> contact_force,
-                        std::span<const double> overlap);
+  void restoreLastLoads(std::span<const Vec3> bond_force, std::span<const Vec3> contact_force);
 
   void setThreads(int n);  ///< 0: all cores
   /// Loops over fewer items than this run on the calling thread (a fork/join costs more
@@ -258,6 +265,8 @@ class IceSolver {
   void updateSleep();                            ///< beginStep: wake/sleep decisions (sleeping on)
   void rebuildActiveLists();   ///< awake ids, active and frontier bonds and contacts
   void wake(std::uint32_t i);  ///< asleep -> awake (v = ω = 0, timer 0); marks the lists dirty
+  /// Σ of the last step's bond and contact forces on particle a (N), frozen ones included.
+  Vec3 pairForce(std::uint32_t a) const;
   bool inWakeRegion(const Vec3& x) const;
 
   IceParams params_;
@@ -300,10 +309,12 @@ class IceSolver {
   std::vector<Vec3> bond_torque_j_;             ///< [M] N m
   std::vector<std::uint32_t> bond_inc_offset_;  ///< [N+1]
   std::vector<std::uint32_t> bond_inc_;  ///< [2M] bond id, top bit set when the particle is j
-  // Old Verlet list kept across a rebuild to carry the tangential histories over.
+  // Old Verlet list kept across a rebuild to carry the contact state over.
   std::vector<std::uint32_t> old_offsets_;
   std::vector<std::uint32_t> old_neighbours_;
   std::vector<Vec3> old_tangential_;
+  std::vector<double> old_overlap_;
+  std::vector<Vec3> old_contact_force_;
 
   std::vector<std::uint32_t> inc_cursor_;  ///< [N] scratch of buildIncidence
 
