@@ -221,6 +221,9 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
       g.setAttribute("awake_particle_steps", static_cast<std::int64_t>(s.awake_particle_steps));
       g.setAttribute("sleeps", static_cast<std::int64_t>(s.sleeps));
       g.setAttribute("wakes", static_cast<std::int64_t>(s.wakes));
+      for (int r = 0; r < ice::kWakeReasons; ++r)
+        g.setAttribute(std::string("wakes_") + ice::kWakeReasonNames[r],
+                       static_cast<std::int64_t>(s.wakes_by[r]));
     }
     f.flush();
   }  // closed here
@@ -354,6 +357,8 @@ Checkpoint readCheckpoint(const fs::path& dir) {
     s.awake_particle_steps = count("awake_particle_steps");
     s.sleeps = count("sleeps");
     s.wakes = count("wakes");
+    for (int r = 0; r < ice::kWakeReasons; ++r)
+      s.wakes_by[r] = count((std::string("wakes_") + ice::kWakeReasonNames[r]).c_str());
   }
   return c;
 }

@@ -21,7 +21,8 @@
 //                     wake test), bond_force [M x 3] N, contact_force [P x 3] N (the last
 //                     step's loads the wake checks read);
 //                     attributes steps_since_check, time_since_check, steps,
-//                     awake_particle_steps, sleeps, wakes
+//                     awake_particle_steps, sleeps, wakes, wakes_neighbour_speed, wakes_load,
+//                     wakes_new_contact, wakes_wake_region
 // No random numbers are drawn during a run (size_jitter is used when the sheet is generated),
 // so there is no RNG state: the sheet is regenerated from the case and then overwritten.
 //

@@ -103,6 +103,7 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       out["particles"] = sim.particleCount();
       out["awake_particles"] = sim.awakeParticleCount();  // at the end
       out["mean_awake_fraction"] = awake_steps / (n * static_cast<double>(args->steps));
+      out["sleeping"] = sim.sleepCounts();  // warm-up and timed steps
       out["steps"] = args->steps;
       out["wall_seconds"] = wall;
       out["steps_per_second"] = args->steps / wall;

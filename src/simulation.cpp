@@ -29,6 +29,13 @@
 namespace icedem::app {
 namespace {
 
+/// {"neighbour_speed": n, "load": n, "new_contact": n, "wake_region": n}: wakes by reason.
+nlohmann::json wakesByJson(const ice::SleepState& s) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int r = 0; r < ice::kWakeReasons; ++r) out[ice::kWakeReasonNames[r]] = s.wakes_by[r];
+  return out;
+}
+
 using Clock = std::chrono::steady_clock;
 using Eigen::Vector3d;
 
@@ -472,6 +479,10 @@ std::uint32_t Simulation::awakeParticleCount() const {
 std::uint64_t Simulation::awakeParticleSteps() const {
   return impl_->ice.sleepState().awake_particle_steps;
 }
+nlohmann::json Simulation::sleepCounts() const {
+  const ice::SleepState& s = impl_->ice.sleepState();
+  return {{"sleeps", s.sleeps}, {"wakes", s.wakes}, {"wakes_by", wakesByJson(s)}};
+}
 int Simulation::threads() const {
   return impl_->threads;
 }
@@ -638,7 +649,8 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
                        {"sleep_time", on ? json(sp.quiet_time) : json(nullptr)},
                        {"wake_distance", on ? json(sp.wake_distance) : json(nullptr)},
                        {"sleeps", ice.sleepState().sleeps},
-                       {"wakes", ice.sleepState().wakes}};
+                       {"wakes", ice.sleepState().wakes},
+                       {"wakes_by", wakesByJson(ice.sleepState())}};
   }
 
   const auto floes = ice::labelFloes(ice.particles().size(), ice.bondModel().pairs,

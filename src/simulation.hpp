@@ -64,6 +64,8 @@ class Simulation {
   std::uint32_t awakeParticleCount() const;  ///< particles awake now (all with sleeping off)
   /// Σ over the steps since construction of the awake particle count (particle-steps).
   std::uint64_t awakeParticleSteps() const;
+  /// Since construction: {"sleeps", "wakes", "wakes_by": {reason: count}} (solver.hpp).
+  nlohmann::json sleepCounts() const;
   int threads() const;
   /// Seconds per phase since construction or resetPhaseTimes(): the ice phases, the hull
   /// coupling (query, narrow, force) and the ship motion.

@@ -490,7 +490,7 @@ bool IceSolver::inWakeRegion(const Vec3& x) const {
          (x.array() <= wake_box_.hi.array() + d).all();
 }
 
-void IceSolver::wake(std::uint32_t i) {
+void IceSolver::wake(std::uint32_t i, WakeReason why) {
   std::uint8_t& a = sleep_.awake[i];
   if (a) return;
   a = 1;
@@ -501,6 +501,7 @@ void IceSolver::wake(std::uint32_t i) {
   state_.force[i].setZero();
   state_.torque[i].setZero();
   ++sleep_.wakes;
+  ++sleep_.wakes_by[static_cast<int>(why)];
   ++awake_count_;
   lists_dirty_ = true;
 }
@@ -565,20 +566,29 @@ void IceSolver::updateSleep() {
     const auto [i, j] = bond_model_.pairs[b];
     if (awake[i] && awake[j]) continue;
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
-    if (fast(other) || net_loaded(sleeper)) wake(sleeper);
+    if (fast(other)) {
+      wake(sleeper, WakeReason::NeighbourSpeed);
+    } else if (net_loaded(sleeper)) {
+      wake(sleeper, WakeReason::Load);
+    }
   }
   const double* overlap = contacts_.overlap.data();
   for (const std::uint32_t p : frontier_contacts_) {
     const auto [i, j] = contacts_.pairs[p];
     if (awake[i] && awake[j]) continue;
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
-    if (fast(other) || (overlap[p] > 0.0 && net_loaded(sleeper))) {
-      wake(sleeper);
+    if (fast(other)) {
+      wake(sleeper, WakeReason::NeighbourSpeed);
+      continue;
+    }
+    if (overlap[p] > 0.0 && net_loaded(sleeper)) {
+      wake(sleeper, WakeReason::Load);
       continue;
     }
     // A new contact: touching now, apart at the last contact update (overlap of step n-1).
     const double sum_r = rad[i] + rad[j];
-    if (overlap[p] == 0.0 && (x[j] - x[i]).squaredNorm() < sum_r * sum_r) wake(sleeper);
+    if (overlap[p] == 0.0 && (x[j] - x[i]).squaredNorm() < sum_r * sum_r)
+      wake(sleeper, WakeReason::NewContact);
   }
 
   // 2. Every K steps: quiet timers, falling asleep, the wake region.
@@ -594,7 +604,7 @@ void IceSolver::updateSleep() {
   for (std::uint32_t i = 0; i < n; ++i) {
     const bool near_ship = inWakeRegion(x[i]);
     if (!awake[i]) {
-      if (near_ship) wake(i);
+      if (near_ship) wake(i, WakeReason::WakeRegion);
       continue;
     }
     if (moving[i] || near_ship || (flags[i] & kFixed)) {

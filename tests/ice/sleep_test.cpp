@@ -141,6 +141,7 @@ TEST(Sleep, SleepingParticleWokenByAMovingBondedNeighbour) {
   s.step(dt, 0.0, br);  // the frontier check sees the kick at the start of this step
   for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 1) << j;
   EXPECT_EQ(s.awakeCount(), 7u);  // not further yet: the woken start at rest
+  EXPECT_EQ(s.sleepState().wakes_by[static_cast<int>(WakeReason::NeighbourSpeed)], 6u);
   // The disturbance spreads: more wake as the neighbours speed up.
   run(s, 200, br);
   EXPECT_GT(s.awakeCount(), 7u);
@@ -185,6 +186,10 @@ TEST(Sleep, SleepingParticleWokenByABondLoadAboveItsWeight) {
   s.step(dt, dt, br);  // the frontier check sees the loads
   for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 1) << j;
   EXPECT_EQ(s.state().velocity[held].squaredNorm(), 0.0);
+  const auto& by = s.sleepState().wakes_by;
+  EXPECT_EQ(by[static_cast<int>(WakeReason::Load)], 3u);  // the pulled ones
+  EXPECT_GE(by[static_cast<int>(WakeReason::NewContact)], 3u);  // the pushed ones
+  EXPECT_EQ(by[0] + by[1] + by[2] + by[3], s.sleepState().wakes);
 }
 
 TEST(Sleep, AStaticBondLoadDoesNotWakeButAChangeOfItDoes) {
@@ -265,6 +270,7 @@ TEST(Sleep, WakeRegionWakesExactlyTheParticlesInsideIt) {
   }
   EXPECT_GT(inside, 10u);
   EXPECT_EQ(s.awakeCount(), inside);
+  EXPECT_EQ(s.sleepState().wakes_by[static_cast<int>(WakeReason::WakeRegion)], inside);
   // Inside the region nothing falls asleep, however quiet.
   run(s, stepsFor(s, 0.1), br);
   EXPECT_GE(s.awakeCount(), inside);

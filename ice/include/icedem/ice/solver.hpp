@@ -139,6 +139,13 @@ struct SleepParams {
   int check_interval = 16;        ///< K, steps between the sleep (and wake-region) checks
 };
 
+/// Why a sleeper was woken (the tests of the file header, in the order they are tried).
+enum class WakeReason { NeighbourSpeed, Load, NewContact, WakeRegion };
+inline constexpr int kWakeReasons = 4;
+/// Names for output (summary.json, icedem bench): "neighbour_speed", "load", ...
+inline constexpr const char* kWakeReasonNames[kWakeReasons] = {"neighbour_speed", "load",
+                                                               "new_contact", "wake_region"};
+
 /// Mutable sleep state: what a checkpoint saves and restoreSleepState() puts back. With
 /// sleeping off every particle is awake and only the counters move.
 struct SleepState {
@@ -151,6 +158,7 @@ struct SleepState {
   std::uint64_t awake_particle_steps = 0;  ///< Σ over steps of the awake count
   std::uint64_t sleeps = 0;                ///< particles put to sleep
   std::uint64_t wakes = 0;                 ///< particles woken
+  std::array<std::uint64_t, kWakeReasons> wakes_by{};  ///< wakes per WakeReason
   std::vector<Vec3> external_force;        ///< [N] N, F_ext when it fell asleep (file header)
 };
 
@@ -264,7 +272,8 @@ class IceSolver {
   void installContactPairs(bool carry_history);  ///< contact arrays for neighbours_
   void updateSleep();                            ///< beginStep: wake/sleep decisions (sleeping on)
   void rebuildActiveLists();   ///< awake ids, active and frontier bonds and contacts
-  void wake(std::uint32_t i);  ///< asleep -> awake (v = ω = 0, timer 0); marks the lists dirty
+  /// asleep -> awake (v = ω = 0, timer 0); marks the lists dirty
+  void wake(std::uint32_t i, WakeReason why);
   /// Σ of the last step's bond and contact forces on particle a (N), frozen ones included.
   Vec3 pairForce(std::uint32_t a) const;
   bool inWakeRegion(const Vec3& x) const;
