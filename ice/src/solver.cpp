@@ -506,15 +506,6 @@ void IceSolver::wake(std::uint32_t i, WakeReason why) {
   lists_dirty_ = true;
 }
 
-bool IceSolver::bonded(std::uint32_t a, std::uint32_t b) const {
-  for (std::uint32_t k = bond_inc_offset_[a]; k < bond_inc_offset_[a + 1]; ++k) {
-    const std::uint32_t id = bond_inc_[k] & kIdMask;
-    const auto [i, j] = bond_model_.pairs[id];
-    if ((i == b || j == b) && bond_state_.intact[id]) return true;
-  }
-  return false;
-}
-
 Vec3 IceSolver::pairForce(std::uint32_t a) const {
   Vec3 f = Vec3::Zero();
   const std::uint8_t* intact = bond_state_.intact.data();
@@ -594,11 +585,9 @@ void IceSolver::updateSleep() {
       wake(sleeper, WakeReason::Load);
       continue;
     }
-    // A new contact: touching now, apart at the last contact update (overlap of step n-1),
-    // and not bonded (bonded lattice neighbours sit at contact distance, so they touch and
-    // part at every nanometre of motion; their loads are the load test's).
+    // A new contact: touching now, apart at the last contact update (overlap of step n-1).
     const double sum_r = rad[i] + rad[j];
-    if (overlap[p] == 0.0 && (x[j] - x[i]).squaredNorm() < sum_r * sum_r && !bonded(i, j))
+    if (overlap[p] == 0.0 && (x[j] - x[i]).squaredNorm() < sum_r * sum_r)
       wake(sleeper, WakeReason::NewContact);
   }
 

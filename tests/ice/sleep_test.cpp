@@ -174,16 +174,21 @@ TEST(Sleep, SleepingParticleWokenByABondLoadAboveItsWeight) {
   s.state().position[held].x() += 1e-4;  // normal loads 15-30 kN in all six bonds
   const double dt = s.stableTimeStep().dt;
   s.step(dt, 0.0, br);  // the bond kernel sees the move
-  // The three on the +x side are pushed into contact, but a bonded pair's touching is not a
-  // new contact (lattice neighbours sit at contact distance): all six wait for the load
-  // test at the next frontier check.
-  for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 0) << j;
+  // The three on the +x side are pushed into contact (a new contact wakes them at once);
+  // the three pulled on the -x side only by the load, at the next frontier check.
+  int pulled = 0;
+  for (const std::uint32_t j : bonded) {
+    if (s.state().position[j].x() > s.state().position[held].x()) continue;
+    ++pulled;
+    EXPECT_EQ(s.sleepState().awake[j], 0) << j;
+  }
+  EXPECT_EQ(pulled, 3);
   s.step(dt, dt, br);  // the frontier check sees the loads
   for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 1) << j;
   EXPECT_EQ(s.state().velocity[held].squaredNorm(), 0.0);
   const auto& by = s.sleepState().wakes_by;
-  EXPECT_EQ(by[static_cast<int>(WakeReason::Load)], 6u);
-  EXPECT_EQ(by[static_cast<int>(WakeReason::NewContact)], 0u);
+  EXPECT_EQ(by[static_cast<int>(WakeReason::Load)], 3u);  // the pulled ones
+  EXPECT_GE(by[static_cast<int>(WakeReason::NewContact)], 3u);  // the pushed ones
   EXPECT_EQ(by[0] + by[1] + by[2] + by[3], s.sleepState().wakes);
 }
 
