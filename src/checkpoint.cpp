@@ -19,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 // 2: /contacts/overlap (was /sleep/overlap, written only with sleeping; without it a contact
-//    ending at the first resumed step kept its spring), /sleep/external_force.
+//    ending at the first resumed step kept its spring), /sleep wake counters by reason.
 constexpr std::int64_t kFormat = 2;
 
 std::span<const double> flat(const std::vector<Vector3d>& v) {
@@ -212,7 +212,6 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
       g.write<std::uint8_t>("awake", s.awake);
       g.write<double>("quiet_time", s.quiet_time);
       g.write<std::uint8_t>("moving", s.moving);
-      g.write<double>("external_force", flat(s.external_force), 3);
       g.write<double>("bond_force", flat(c.bond_force), 3);
       g.write<double>("contact_force", flat(c.contact_force), 3);
       g.setAttribute("steps_since_check", static_cast<std::int64_t>(s.steps_since_check));
@@ -345,7 +344,6 @@ Checkpoint readCheckpoint(const fs::path& dir) {
     s.awake = r.read<std::uint8_t>("sleep/awake", n, 0);
     s.quiet_time = r.read<double>("sleep/quiet_time", n, 0);
     s.moving = r.read<std::uint8_t>("sleep/moving", n, 0);
-    s.external_force = r.vec3("sleep/external_force", n);
     c.bond_force = r.vec3("sleep/bond_force", m);
     c.contact_force = r.vec3("sleep/contact_force", pairs);
     const auto count = [&](const char* name) {

@@ -17,9 +17,8 @@
 //   /hull_contacts/particle [H], kind [H], a [H], b [H], spring [H x 3]
 //   /loads/distance [n] m, force [n x 3] N   (the steady-window statistics' input)
 //   /sleep            only with solver.sleeping (absent: every particle awake): awake [N] u8,
-//                     quiet_time [N] s, moving [N] u8, external_force [N x 3] N (F_ext of the
-//                     wake test), bond_force [M x 3] N, contact_force [P x 3] N (the last
-//                     step's loads the wake checks read);
+//                     quiet_time [N] s, moving [N] u8, bond_force [M x 3] N, contact_force
+//                     [P x 3] N (the last step's loads the wake checks read);
 //                     attributes steps_since_check, time_since_check, steps,
 //                     awake_particle_steps, sleeps, wakes, wakes_neighbour_speed, wakes_load,
 //                     wakes_new_contact, wakes_wake_region

@@ -164,7 +164,6 @@ void IceSolver::initialise(Scene scene) {
   sleep_.awake.assign(n, 1);
   sleep_.quiet_time.assign(n, 0.0);
   sleep_.moving.assign(n, 0);
-  sleep_.external_force.assign(n, Vec3::Zero());
   awake_count_ = n;
   rebuildContacts();
 }
@@ -389,7 +388,6 @@ void IceSolver::setSleeping(const SleepParams& p) {
   sleep_.awake.assign(n, 1);
   sleep_.quiet_time.assign(n, 0.0);
   sleep_.moving.assign(n, 0);
-  sleep_.external_force.assign(n, Vec3::Zero());
   awake_count_ = n;
   lists_dirty_ = true;
   if (!p.enabled || n == 0) {
@@ -465,12 +463,6 @@ void IceSolver::restoreSleepState(const SleepState& s) {
        << " particles";
     throw std::invalid_argument(os.str());
   }
-  if (s.external_force.size() != n) {
-    std::ostringstream os;
-    os << "sleep state: external_force has " << s.external_force.size()
-       << " entries, the sheet has " << n << " particles";
-    throw std::invalid_argument(os.str());
-  }
   sleep_ = s;
   awake_count_ = 0;
   for (const std::uint8_t a : sleep_.awake) awake_count_ += a ? 1 : 0;
@@ -506,31 +498,6 @@ void IceSolver::wake(std::uint32_t i, WakeReason why) {
   lists_dirty_ = true;
 }
 
-Vec3 IceSolver::pairForce(std::uint32_t a) const {
-  Vec3 f = Vec3::Zero();
-  const std::uint8_t* intact = bond_state_.intact.data();
-  for (std::uint32_t k = bond_inc_offset_[a]; k < bond_inc_offset_[a + 1]; ++k) {
-    const std::uint32_t b = bond_inc_[k] & kIdMask;
-    if (!intact[b]) continue;
-    if (bond_inc_[k] & kSideJ) {
-      f -= bond_force_[b];
-    } else {
-      f += bond_force_[b];
-    }
-  }
-  const double* overlap = contacts_.overlap.data();
-  for (std::uint32_t k = contact_inc_offset_[a]; k < contact_inc_offset_[a + 1]; ++k) {
-    const std::uint32_t p = contact_inc_[k] & kIdMask;
-    if (overlap[p] <= 0.0) continue;
-    if (contact_inc_[k] & kSideJ) {
-      f -= contact_force_[p];
-    } else {
-      f += contact_force_[p];
-    }
-  }
-  return f;
-}
-
 // Wake/sleep decisions at the start of a step (positions x_n, half-step velocities
 // v_{n-1/2}), serial in index order: deterministic and independent of the thread count.
 void IceSolver::updateSleep() {
@@ -551,12 +518,6 @@ void IceSolver::updateSleep() {
     return g2 > 0.0 && f.squaredNorm() > mass[a] * mass[a] * g2;
   };
 
-  // Net force on a sleeper now: its pair loads (last step's; pairs between two sleepers keep
-  // their frozen loads) plus the external force it had when it fell asleep (gravity,
-  // buoyancy, drag, boundary: functions of its frozen position and velocity).
-  const Vec3* external = sleep_.external_force.data();
-  auto net_loaded = [&](std::uint32_t a) { return loaded(a, pairForce(a) + external[a]); };
-
   // 1. Every step: the frontier (pairs with exactly one awake end at the last list build;
   //    the awake set has not changed since). Waking is idempotent, a woken sphere has
   //    v = ω = 0, so waking during the scan is the same as waking after it.
@@ -568,7 +529,7 @@ void IceSolver::updateSleep() {
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
     if (fast(other)) {
       wake(sleeper, WakeReason::NeighbourSpeed);
-    } else if (net_loaded(sleeper)) {
+    } else if (loaded(sleeper, bond_force_[b])) {  // (last step's load)
       wake(sleeper, WakeReason::Load);
     }
   }
@@ -581,7 +542,7 @@ void IceSolver::updateSleep() {
       wake(sleeper, WakeReason::NeighbourSpeed);
       continue;
     }
-    if (overlap[p] > 0.0 && net_loaded(sleeper)) {
+    if (overlap[p] > 0.0 && loaded(sleeper, contact_force_[p])) {
       wake(sleeper, WakeReason::Load);
       continue;
     }
@@ -614,8 +575,7 @@ void IceSolver::updateSleep() {
     }
     moving[i] = 0;
     if (quiet[i] < sp.quiet_time) continue;
-    awake[i] = 0;                                               // asleep: frozen where it is
-    sleep_.external_force[i] = state_.force[i] - pairForce(i);  // last step's
+    awake[i] = 0;  // asleep: frozen where it is
     v[i].setZero();
     w[i].setZero();
     damp_velocity_[i].setZero();

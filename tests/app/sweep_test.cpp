@@ -388,8 +388,10 @@ TEST(Sweep, ResumeAfterSigtermRunsOnlyTheMissingPoints) {
                                          "--threads", "1",
                                          "--no-plot"};
   const pid_t pid = start(args, dir / "log1.txt");
-  // Stop the sweep once the first point is done (while the second is running).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // Stop the sweep once the first point is done (while the second is running). Under ASan a
+  // point takes ~20 s alone and more beside other tests on 2 cores.
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(testing::kSanitized ? 180 : 60);
   bool first_done = false;
   while (!first_done && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -1,7 +1,7 @@
 // Unit tests of sleeping ice (ice/src/solver.cpp, "Sleeping ice" in solver.hpp): the derived
 // thresholds, falling asleep, waking by a moving neighbour, by a load above the weight, by the
-// wake region and by a new contact, a static bond load that does not wake, sleeping off (or nothing
-// asleep) = the all-awake results bitwise, and thread-count independence with sleeping on.
+// wake region and by a new contact, sleeping off (or nothing asleep) = the all-awake results
+// bitwise, and thread-count independence with sleeping on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -187,63 +187,9 @@ TEST(Sleep, SleepingParticleWokenByABondLoadAboveItsWeight) {
   for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 1) << j;
   EXPECT_EQ(s.state().velocity[held].squaredNorm(), 0.0);
   const auto& by = s.sleepState().wakes_by;
-  EXPECT_EQ(by[static_cast<int>(WakeReason::Load)], 3u);  // the pulled ones
+  EXPECT_EQ(by[static_cast<int>(WakeReason::Load)], 3u);        // the pulled ones
   EXPECT_GE(by[static_cast<int>(WakeReason::NewContact)], 3u);  // the pushed ones
   EXPECT_EQ(by[0] + by[1] + by[2] + by[3], s.sleepState().wakes);
-}
-
-TEST(Sleep, AStaticBondLoadDoesNotWakeButAChangeOfItDoes) {
-  // Two held (kFixed) interior spheres 4 m apart are pulled 1 mm apart before anything
-  // sleeps, so the sheet between them settles in tension and their neighbours carry static
-  // bond loads of several kN (>> m g ≈ 1.1 kN, as in an edge-held sheet under the ship's
-  // push). They must fall asleep and stay asleep under that constant load (the wake test is
-  // on the net force); moving one held sphere a further 0.1 mm changes the loads and wakes
-  // its neighbours.
-  IceParams p;
-  Scene sc = smallSheet(p, 8.0, 4.0);
-  const auto nearest = [&](const Vec3& to) {
-    std::uint32_t best = 0;
-    for (std::uint32_t i = 0; i < sc.model.size(); ++i)
-      if ((sc.state.position[i] - to).head<2>().norm() <
-          (sc.state.position[best] - to).head<2>().norm())
-        best = i;
-    return best;
-  };
-  const std::uint32_t held[2] = {nearest(Vec3(2.0, 0.0, 0.0)), nearest(Vec3(6.0, 0.0, 0.0))};
-  for (const std::uint32_t h : held) sc.model.flags[h] = kFixed;
-  sc.state.position[held[0]].x() -= 5e-4;
-  sc.state.position[held[1]].x() += 5e-4;
-  IceSolver s(p, std::move(sc));
-  s.setSleeping(quickSleep());
-  std::vector<BondBreak> br;
-  run(s, stepsFor(s, 0.3), br);
-  ASSERT_TRUE(br.empty());
-  ASSERT_EQ(s.awakeCount(), 2u);     // all but the held ones, despite the loads below
-  std::vector<std::uint32_t> bonds;  // of held[1]
-  for (std::uint32_t b = 0; b < s.bondModel().size(); ++b) {
-    const auto [i, j] = s.bondModel().pairs[b];
-    if (i == held[1] || j == held[1]) bonds.push_back(b);
-  }
-  ASSERT_EQ(bonds.size(), 6u);
-  const double mg = s.particles().mass[held[1]] * p.gravity;
-  double max_load = 0.0;
-  for (const std::uint32_t b : bonds) max_load = std::max(max_load, s.lastBondForces()[b].norm());
-  EXPECT_GT(max_load, 3.0 * mg);
-  const auto wakes = s.sleepState().wakes;
-  run(s, 2000, br);
-  EXPECT_EQ(s.awakeCount(), 2u);
-  EXPECT_EQ(s.sleepState().wakes, wakes);  // no sleep/wake flicker either
-  // A change of the load wakes the neighbours of the moved sphere within two steps.
-  s.state().position[held[1]].x() += 1e-4;
-  const double dt = s.stableTimeStep().dt;
-  s.step(dt, 0.0, br);
-  s.step(dt, dt, br);
-  int woken = 0;
-  for (const std::uint32_t b : bonds) {
-    const auto [i, j] = s.bondModel().pairs[b];
-    woken += s.sleepState().awake[i == held[1] ? j : i];
-  }
-  EXPECT_EQ(woken, 6);
 }
 
 TEST(Sleep, WakeRegionWakesExactlyTheParticlesInsideIt) {

@@ -48,16 +48,14 @@
 //   quiet time T_q, and whose centre is outside the wake region. Never: kFixed particles.
 //   Wake (every step, in beginStep, over the frontier pairs with exactly one sleeping end):
 //   an awake bonded or Verlet-list neighbour moving faster than 2 v_s (or spinning faster
-//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), a net force on it
-//   above its own weight m g -- it would accelerate at more than g: the quasi-static loading
-//   the speed test misses -- or a new contact (the pair touches now and did not at the last
-//   contact update). The net force is F = Σ pair loads (the last step's; pairs between two
-//   sleepers keep their frozen loads) + F_ext, the external force (gravity, buoyancy, drag,
-//   boundary springs) it had when it fell asleep, constant while it is frozen. So a static
-//   load in equilibrium when it fell asleep (the ship's push carried through an edge-held
-//   intact sheet: kN per bond, net force ≈ 0) does not wake it; a change of the loads does.
-//   Every K steps: a sleeping centre inside the wake region = the hull's world AABB (setWakeRegion)
-//   grown by the wake distance. A woken particle restarts with v = ω = 0, its timer at 0.
+//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), a bond or contact
+//   force on it (the last step's, from its awake neighbour) above its own weight m g -- it
+//   would accelerate at more than g: the quasi-static loading the speed test misses -- or a
+//   new contact (the pair touches now and did not at the last contact update). (A test on
+//   the net force instead, so that a static preload does not wake, was built and measured in
+//   ce789ce/5cdfc7b and taken back: docs/performance.md.) Every K steps: a sleeping centre
+//   inside the wake region = the hull's world AABB (setWakeRegion) grown by the wake
+//   distance. A woken particle restarts with v = ω = 0, its timer at 0.
 // Derived defaults (resolved by setSleeping; m̄, r̄ the mean particle mass and radius):
 //   v_s = g √(m̄ / K_n): a sphere hitting a resting neighbour at v_s compresses the contact
 //         by v_s/√(K_n/m̄) = m̄ g / K_n, the overlap its own weight makes -- motion at the
@@ -153,13 +151,12 @@ struct SleepState {
   std::vector<double> quiet_time;    ///< [N] s below v_s and ω_s (at the last check)
   std::vector<std::uint8_t> moving;  ///< [N] 1: above v_s or ω_s at a step since the last check
   std::uint32_t steps_since_check = 0;
-  double time_since_check = 0.0;           ///< s
-  std::uint64_t steps = 0;                 ///< beginStep calls
-  std::uint64_t awake_particle_steps = 0;  ///< Σ over steps of the awake count
-  std::uint64_t sleeps = 0;                ///< particles put to sleep
-  std::uint64_t wakes = 0;                 ///< particles woken
+  double time_since_check = 0.0;                       ///< s
+  std::uint64_t steps = 0;                             ///< beginStep calls
+  std::uint64_t awake_particle_steps = 0;              ///< Σ over steps of the awake count
+  std::uint64_t sleeps = 0;                            ///< particles put to sleep
+  std::uint64_t wakes = 0;                             ///< particles woken
   std::array<std::uint64_t, kWakeReasons> wakes_by{};  ///< wakes per WakeReason
-  std::vector<Vec3> external_force;        ///< [N] N, F_ext when it fell asleep (file header)
 };
 
 /// Axis-aligned box, world frame, m (the wake region before growing). Empty when lo > hi.
@@ -271,11 +268,9 @@ class IceSolver {
   void rebuildContacts();
   void installContactPairs(bool carry_history);  ///< contact arrays for neighbours_
   void updateSleep();                            ///< beginStep: wake/sleep decisions (sleeping on)
-  void rebuildActiveLists();   ///< awake ids, active and frontier bonds and contacts
+  void rebuildActiveLists();  ///< awake ids, active and frontier bonds and contacts
   /// asleep -> awake (v = ω = 0, timer 0); marks the lists dirty
   void wake(std::uint32_t i, WakeReason why);
-  /// Σ of the last step's bond and contact forces on particle a (N), frozen ones included.
-  Vec3 pairForce(std::uint32_t a) const;
   bool inWakeRegion(const Vec3& x) const;
 
   IceParams params_;
