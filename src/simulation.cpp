@@ -29,11 +29,11 @@
 namespace icedem::app {
 namespace {
 
-/// {"neighbour_speed": n, "load": n, "new_contact": n, "wake_region": n}: wakes by reason.
-nlohmann::json wakesByJson(const ice::SleepState& s) {
-  nlohmann::json out = nlohmann::json::object();
-  for (int r = 0; r < ice::kWakeReasons; ++r) out[ice::kWakeReasonNames[r]] = s.wakes_by[r];
-  return out;
+/// {"sleeps", "wakes", "wakes_by": {"neighbour_speed", "load", "new_contact", "wake_region"}}.
+nlohmann::json sleepCountsJson(const ice::SleepState& s) {
+  nlohmann::json by = nlohmann::json::object();
+  for (int r = 0; r < ice::kWakeReasons; ++r) by[ice::kWakeReasonNames[r]] = s.wakes_by[r];
+  return {{"sleeps", s.sleeps}, {"wakes", s.wakes}, {"wakes_by", by}};
 }
 
 using Clock = std::chrono::steady_clock;
@@ -480,8 +480,7 @@ std::uint64_t Simulation::awakeParticleSteps() const {
   return impl_->ice.sleepState().awake_particle_steps;
 }
 nlohmann::json Simulation::sleepCounts() const {
-  const ice::SleepState& s = impl_->ice.sleepState();
-  return {{"sleeps", s.sleeps}, {"wakes", s.wakes}, {"wakes_by", wakesByJson(s)}};
+  return sleepCountsJson(impl_->ice.sleepState());
 }
 int Simulation::threads() const {
   return impl_->threads;
@@ -647,10 +646,8 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
                        {"mean_awake_fraction", ice.meanAwakeFraction()},
                        {"sleep_speed", on ? json(sp.speed) : json(nullptr)},
                        {"sleep_time", on ? json(sp.quiet_time) : json(nullptr)},
-                       {"wake_distance", on ? json(sp.wake_distance) : json(nullptr)},
-                       {"sleeps", ice.sleepState().sleeps},
-                       {"wakes", ice.sleepState().wakes},
-                       {"wakes_by", wakesByJson(ice.sleepState())}};
+                       {"wake_distance", on ? json(sp.wake_distance) : json(nullptr)}};
+    out["sleeping"].update(sleepCountsJson(ice.sleepState()));
   }
 
   const auto floes = ice::labelFloes(ice.particles().size(), ice.bondModel().pairs,
