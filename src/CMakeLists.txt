@@ -1,5 +1,6 @@
 # icedem_app: everything of the executable except main(), so tests can call runCli and the
 # writers directly. A CONFIGURE_DEPENDS glob picks up new src/*.cpp (e.g. src/cmd_run.cpp).
+add_compile_options(${ICEDEM_SANITIZE_GLUE_OPTIONS})  # empty unless ICEDEM_SANITIZE (top level)
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 

@@ -2,6 +2,7 @@
 # Labels: "unit" for tests/<module>, "validation" for tests/validation (physics checks).
 # ICEDEM_BUILD_VALIDATION=OFF (the asan preset) skips tests/validation, which CI's sanitizer
 # pass does not run.
+add_compile_options(${ICEDEM_SANITIZE_GLUE_OPTIONS})  # empty unless ICEDEM_SANITIZE (top level)
 option(ICEDEM_BUILD_VALIDATION "Build the physics validation tests (tests/validation)" ON)
 set(test_dirs ice ship coupling app)
 if(ICEDEM_BUILD_VALIDATION)

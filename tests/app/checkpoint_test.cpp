@@ -35,12 +35,14 @@ namespace fs = std::filesystem;
 using testing::ScratchDir;
 using testing::tinyCase;
 
-/// The tiny case with 3 m of travel, so that it breaks ice and has several load intervals,
-/// snapshots and fracture rows.
-std::string longerTinyCase(const std::string& output_extra = "") {
+/// The tiny case with `travel` metres of travel (default 3 m; 2 m, 1 s, in a sanitizer build,
+/// ~10x slower), so that it breaks ice and has several load intervals, snapshots and fracture
+/// rows.
+std::string longerTinyCase(const std::string& output_extra = "",
+                           const char* travel = testing::kSanitized ? "2.0" : "3.0") {
   std::string text = tinyCase();
   const auto at = text.find("travel = 1.2");
-  text.replace(at, 12, "travel = 3.0");
+  text.replace(at, 12, std::string("travel = ") + travel);
   return text + output_extra;
 }
 
@@ -165,14 +167,14 @@ TEST(Checkpoint, ResumeGivesBitwiseTheUninterruptedRun) {
 TEST(Checkpoint, IntervalWritesWholeCheckpointsAndResumeMatches) {
   ScratchDir dir;
   const CaseConfig c =
-      loadCase(dir.write("tiny.toml", longerTinyCase("checkpoint_interval = 0.3\n")), {});
+      loadCase(dir.write("tiny.toml", longerTinyCase("checkpoint_interval = 0.2\n")), {});
   const auto full = runCase(c, dir / "full", 1);
-  // Stop after the third checkpoint (t = 0.9 s) but before the fourth.
-  const long stop = static_cast<long>(1.05 / full.summary["time_step"].get<double>());
+  // Stop after the third checkpoint (t = 0.6 s) but before the fourth.
+  const long stop = static_cast<long>(0.7 / full.summary["time_step"].get<double>());
   runCase(c, dir / "split", 1, stop);
   const auto cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "split"));
   EXPECT_EQ(cp->steps, stop) << "a stop writes its own checkpoint";
-  EXPECT_NEAR(cp->next_checkpoint, 1.2, 1e-9);
+  EXPECT_NEAR(cp->next_checkpoint, 0.8, 1e-9);
   runCase(c, dir / "split", 1, 0, cp);
   expectSameResults(dir / "full", dir / "split");
 }
@@ -183,7 +185,7 @@ TEST(Checkpoint, IntervalWritesWholeCheckpointsAndResumeMatches) {
 TEST(Checkpoint, ResumeWithSleepingIceGivesBitwiseTheUninterruptedRun) {
   ScratchDir dir;
   const CaseConfig c =
-      loadCase(dir.write("tiny.toml", longerTinyCase()),
+      loadCase(dir.write("tiny.toml", longerTinyCase("", "3.0")),  // 2 m: nothing sleeps
                {"solver.sleeping=true", "solver.sleep_time=0.01", "solver.wake_distance=0.0"});
   const auto full = runCase(c, dir / "full", 1);
   ASSERT_TRUE(full.complete);
@@ -191,7 +193,7 @@ TEST(Checkpoint, ResumeWithSleepingIceGivesBitwiseTheUninterruptedRun) {
   ASSERT_GT(sleeping["sleeps"].get<long>(), 0) << "nothing fell asleep: the test tests nothing";
   ASSERT_GT(sleeping["wakes"].get<long>(), 0) << "nothing was woken";
   const long steps = full.summary["steps"].get<long>();
-  // A stop at which some spheres are asleep (0.3 m of the 3 m travel is wake-free ice).
+  // A stop at which some spheres are asleep (the far end of the sheet is wake-free ice).
   long first = 0;
   std::shared_ptr<Checkpoint> cp;
   for (const long at : {3 * steps / 4 + 5, steps / 2 + 5, 7 * steps / 8 + 5}) {
@@ -210,7 +212,7 @@ TEST(Checkpoint, ResumeWithSleepingIceGivesBitwiseTheUninterruptedRun) {
   ASSERT_GT(first, 0) << "no stop caught a sphere asleep: the test would test nothing";
   // A checkpoint with a sleep state does not resume a case without sleeping (refused before
   // anything in the run directory is touched).
-  const CaseConfig awake = loadCase(dir.write("tiny.toml", longerTinyCase()), {});
+  const CaseConfig awake = loadCase(dir.write("tiny.toml", longerTinyCase("", "3.0")), {});
   EXPECT_THROW(runCase(awake, dir / "split", 1, 0, cp), InputError);
 
   const auto rest = runCase(c, dir / "split", 1, 0, cp);
@@ -288,7 +290,7 @@ std::string interruptibleCase() {
   // Long enough in wall time for kills at random moments between checkpoints; ASan builds
   // are ~4x slower, so a shorter run lasts as long there.
   text.replace(text.find("travel = 1.2"), 12,
-               testing::kSanitized ? "travel = 2.5" : "travel = 7.0");
+               testing::kSanitized ? "travel = 1.5" : "travel = 7.0");
   return text + "checkpoint_interval = 0.25\n";
 }
 

@@ -6,7 +6,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -124,17 +123,24 @@ TEST(ResultsWriter, LayoutAndValues) {
   const std::string x = xmf.str();
   EXPECT_NE(x.find("CollectionType=\"Temporal\""), std::string::npos);
   EXPECT_NE(x.find("<Time Value=\"10\"/>"), std::string::npos);
-  const std::regex item("<DataItem Dimensions=\"([0-9 ]+)\"[^>]*>results\\.h5:(/[^<]+)</DataItem>");
+  // Every <DataItem Dimensions="D"...>results.h5:/path</DataItem> (a plain scan: <regex>
+  // draws false -Wmaybe-uninitialized warnings from libstdc++ 12 in the sanitizer build).
   std::set<std::string> referenced;
-  for (auto it = std::sregex_iterator(x.begin(), x.end(), item); it != std::sregex_iterator();
-       ++it) {
-    const std::string path = (*it)[2].str();
+  const std::string open = "<DataItem Dimensions=\"", file = "results.h5:";
+  for (std::size_t at = x.find(open); at != std::string::npos; at = x.find(open, at + 1)) {
+    const std::size_t dims_begin = at + open.size();
+    const std::size_t dims_end = x.find('"', dims_begin);
+    const std::size_t body = x.find('>', dims_end) + 1;
+    const std::size_t close = x.find("</DataItem>", body);
+    ASSERT_NE(close, std::string::npos) << x.substr(at, 80);
+    if (x.compare(body, file.size(), file) != 0) continue;  // inline data, not a reference
+    const std::string path = x.substr(body + file.size(), close - body - file.size());
     referenced.insert(path);
     ASSERT_TRUE(f.contains(path.substr(1))) << path;
     h5::Dataset d = f.openDataset(path.substr(1));
     const std::string dims = d.cols() ? std::to_string(d.rows()) + " " + std::to_string(d.cols())
                                       : std::to_string(d.rows());
-    EXPECT_EQ((*it)[1].str(), dims) << path;
+    EXPECT_EQ(x.substr(dims_begin, dims_end - dims_begin), dims) << path;
   }
   for (const char* p : {"/snapshots/000000/position", "/snapshots/000001/velocity",
                         "/snapshots/000000/floe", "/bonds/pairs", "/bonds/intact/000001"}) {

@@ -378,7 +378,9 @@ TEST(Sweep, FailedPointIsReportedAndTheOthersComplete) {
 
 TEST(Sweep, ResumeAfterSigtermRunsOnlyTheMissingPoints) {
   ScratchDir dir;
-  const auto case_file = dir.write("tiny.toml", tinyCase());
+  std::string text = tinyCase();
+  if (testing::kSanitized) text.replace(text.find("travel = 1.2"), 12, "travel = 0.6");
+  const auto case_file = dir.write("tiny.toml", text);
   const auto out = dir / "sw";
   const std::vector<std::string> args = {"sweep",     case_file.string(),
                                          "--vary",    "ice.thickness=0.5,0.6",
