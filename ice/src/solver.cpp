@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bond_kernel.hpp"
 #include "icedem/ice/laws.hpp"
 
 namespace icedem::ice {
@@ -793,114 +794,66 @@ void IceSolver::computeContacts() {
 // state.force / state.torque. Broken bonds are skipped (they exert nothing).
 void IceSolver::computeBonds() {
   PhaseTimer t{times_.bonds};
-  const double dt = dt_prev_;
-  const Vec3* x = state_.position.data();
-  const Vec3* v = state_.velocity.data();
-  const Vec3* w = state_.angular_velocity.data();
-  const Vec3* vd = damp_velocity_.data();
-  const Vec3* wd = damp_angular_velocity_.data();
-  const double* rad = model_.radius.data();
-  const BondHot* hot = bond_hot_.data();
   BondState& bs = bond_state_;
-  const auto count = static_cast<std::int64_t>(bond_hot_.size());
   // Stiffness and damping of shear, twist and bending follow from k̄_n A, R̄ and the
   // ratios (they equal the BondModel arrays): k̄_s A = k̄_n A / ratio, k̄_s J = k̄_s A R̄²/2,
   // k̄_n I = k̄_n A R̄²/4, c_s = c_n / √ratio, c_t = c_b √(2/ratio) (same m*, I*).
   const double inv_ratio = 1.0 / params_.bond.stiffness_ratio;
-  const double cs_factor = std::sqrt(inv_ratio);
-  const double ct_factor = std::sqrt(2.0 * inv_ratio);
-  constexpr double kInvPi = 1.0 / law::kPi;
-
-  const bool sleeping = sleep_params_.enabled;
-
-  auto bond_kernel = [&](std::int64_t b) {
-    if (!bs.intact[b]) return;
-    const BondHot& h = hot[b];
-    const std::uint32_t i = h.i, j = h.j;
-    const double r2 = h.radius * h.radius;
-    const double kn = h.normal_stiffness, ks = kn * inv_ratio;
-    const double kt = 0.5 * ks * r2, kb = 0.25 * kn * r2;
-    const double inv_area = kInvPi / r2;  // 1/A
-    const Vec3 d = x[j] - x[i];
-    const double dist = d.norm();
-    const Vec3 n = d * (1.0 / dist);
-
-    // Turn the stored shear force and bending moment with the bond frame: the exact
-    // rotation taking n_old to n (Rodrigues with k = n_old × n, sin = |k|, cos = c) ...
-    const Vec3 n_old = bs.normal[b];
-    Vec3 fs = bs.shear_force[b];
-    Vec3 ms = bs.bend_moment[b];
-    const double c = n_old.dot(n);
-    const Vec3 k = n_old.cross(n);
-    const double inv_1c = 1.0 / (1.0 + c);
-    fs = c * fs + k.cross(fs) + (k.dot(fs) * inv_1c) * k;
-    ms = c * ms + k.cross(ms) + (k.dot(ms) * inv_1c) * k;
-    // ... then the twist about n by the mean spin θ = ½(ω_i + ω_j)·n dt, as the Cayley
-    // rotation (orthogonal: magnitudes kept exactly; angle 2 atan(θ/2), error θ³/12).
-    const double half = 0.25 * (w[i] + w[j]).dot(n) * dt;
-    if (half != 0.0) {
-      const double den = 1.0 / (1.0 + half * half);
-      const double cs = (1.0 - half * half) * den, sn = 2.0 * half * den;
-      fs = cs * fs + sn * n.cross(fs);
-      ms = cs * ms + sn * n.cross(ms);
-    }
-    fs -= n * n.dot(fs);  // remove the rounding drift out of the shear plane
-    ms -= n * n.dot(ms);
-
-    // Relative motion of j's glue point w.r.t. i's (contact point at l_i from x_i).
-    const double li = dist * rad[i] / (rad[i] + rad[j]);
-    const double lj = dist - li;
-    const Vec3 vc = v[j] - v[i] - (lj * w[j] + li * w[i]).cross(n);
-    const double vn = vc.dot(n);
-    const Vec3 vs = vc - vn * n;
-    const Vec3 wr = w[j] - w[i];
-    const double wn = wr.dot(n);
-    const Vec3 ws = wr - wn * n;
-
-    // Elastic loads (on j): total normal, incremental shear and moments.
-    const double fn = kn * (dist - h.rest_length);
-    fs -= (ks * dt) * vs;
-    const double mn = bs.twist_moment[b] - kt * wn * dt;
-    ms -= (kb * dt) * ws;
-
-    bs.normal[b] = n;
-    bs.normal_force[b] = fn;
-    bs.shear_force[b] = fs;
-    bs.twist_moment[b] = mn;
-    bs.bend_moment[b] = ms;
-    // [1], [2] with R̄/I = 4/(π R̄³), R̄/J = 2/(π R̄³).
-    const double inv_r = 1.0 / h.radius;
-    bs.sigma_max[b] = (fn + 4.0 * ms.norm() * inv_r) * inv_area;
-    bs.tau_max[b] = (fs.norm() + 2.0 * std::abs(mn) * inv_r) * inv_area;
-
-    // With the viscous parts (not stored; predicted full-step rates): force on i =
-    // F_n n - F_s, moment on j M.
-    const Vec3 vcd = vd[j] - vd[i] - (lj * wd[j] + li * wd[i]).cross(n);
-    const double vnd = vcd.dot(n);
-    const Vec3 vsd = vcd - vnd * n;
-    const Vec3 wrd = wd[j] - wd[i];
-    const double wnd = wrd.dot(n);
-    const Vec3 wsd = wrd - wnd * n;
-    const double fn_tot = fn + h.normal_damping * vnd;
-    const Vec3 fs_tot = fs - (h.normal_damping * cs_factor) * vsd;
-    const Vec3 m_tot = (mn - h.bend_damping * ct_factor * wnd) * n + ms - h.bend_damping * wsd;
-    const Vec3 fi = fn_tot * n - fs_tot;
-    const Vec3 nxf = n.cross(fi);
-    bond_force_[b] = fi;
-    bond_torque_i_[b] = li * nxf - m_tot;
-    bond_torque_j_[b] = lj * nxf + m_tot;
+  const detail::BondArrays arrays{
+      .position = state_.position.data(),
+      .velocity = state_.velocity.data(),
+      .angular_velocity = state_.angular_velocity.data(),
+      .damp_velocity = damp_velocity_.data(),
+      .damp_angular_velocity = damp_angular_velocity_.data(),
+      .radius = model_.radius.data(),
+      .hot = bond_hot_.data(),
+      .normal_force = bs.normal_force.data(),
+      .shear_force = bs.shear_force.data(),
+      .twist_moment = bs.twist_moment.data(),
+      .bend_moment = bs.bend_moment.data(),
+      .normal = bs.normal.data(),
+      .sigma_max = bs.sigma_max.data(),
+      .tau_max = bs.tau_max.data(),
+      .force = bond_force_.data(),
+      .torque_i = bond_torque_i_.data(),
+      .torque_j = bond_torque_j_.data(),
+      .dt = dt_prev_,
+      .inv_ratio = inv_ratio,
+      .cs_factor = std::sqrt(inv_ratio),
+      .ct_factor = std::sqrt(2.0 * inv_ratio),
   };
-  if (sleeping) {
-    parallelForList(active_bonds_, threads_, parallel_min_, bond_kernel);
-  } else {
-    parallelFor(count, threads_, parallel_min_, bond_kernel);
-  }
+  const std::uint8_t* intact = bs.intact.data();
+
+  // Chunks of kBondChunk bonds (of all bonds, or of the active list with sleeping), each
+  // updated in packs of its intact bonds; broken bonds exert nothing and are skipped. A
+  // bond's result does not depend on its pack (bond_kernel.hpp), so any split is bitwise
+  // the same.
+  const bool sleeping = sleep_params_.enabled;
+  const std::uint32_t* list = sleeping ? active_bonds_.data() : nullptr;
+  const std::int64_t items =
+      sleeping ? static_cast<std::int64_t>(active_bonds_.size()) : std::int64_t(bond_hot_.size());
+  constexpr std::int64_t kBondChunk = 256;
+  auto chunk = [&](std::int64_t c) {
+    std::uint32_t ids[detail::kBondLanes];
+    int k = 0;
+    const std::int64_t end = std::min(items, (c + 1) * kBondChunk);
+    for (std::int64_t p = c * kBondChunk; p < end; ++p) {
+      const auto b = list ? list[p] : static_cast<std::uint32_t>(p);
+      if (!intact[b]) continue;
+      ids[k++] = b;
+      if (k == detail::kBondLanes) {
+        detail::updateBondPack(arrays, ids, k);
+        k = 0;
+      }
+    }
+    if (k > 0) detail::updateBondPack(arrays, ids, k);
+  };
+  parallelFor((items + kBondChunk - 1) / kBondChunk, threads_, parallel_min_ / kBondChunk, chunk);
 
   Vec3* F = state_.force.data();
   Vec3* T = state_.torque.data();
   const std::uint32_t* off = bond_inc_offset_.data();
   const std::uint32_t* inc = bond_inc_.data();
-  const std::uint8_t* intact = bs.intact.data();
   const auto n = static_cast<std::int64_t>(model_.size());
   auto gather = [&](std::int64_t a) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();

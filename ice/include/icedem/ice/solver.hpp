@@ -165,6 +165,18 @@ struct Aabb {
   Vec3 hi = Vec3::Constant(-1.0);
 };
 
+namespace detail {
+/// Hot per-bond constants of the bond kernel (a copy of BondModel's, packed: one stream).
+struct BondHot {
+  std::uint32_t i, j;
+  double normal_stiffness;  ///< N/m, k̄_n A
+  double rest_length;       ///< m
+  double normal_damping;    ///< N s/m
+  double bend_damping;      ///< N m s/rad
+  double radius;            ///< m, R̄
+};
+}  // namespace detail
+
 class IceSolver {
  public:
   /// Generates the level-ice sheet (scenes.hpp levelIceSheet). Throws std::invalid_argument.
@@ -298,19 +310,10 @@ class IceSolver {
   std::vector<Vec3> contact_torque_j_;             ///< [P] N m
   std::vector<std::uint32_t> contact_inc_offset_;  ///< [N+1] CSR particle -> pairs
   std::vector<std::uint32_t> contact_inc_;  ///< [2P] pair id, top bit set when the particle is j
-  /// Hot per-bond constants of the bond kernel (a copy of BondModel's, packed: one stream).
-  struct BondHot {
-    std::uint32_t i, j;
-    double normal_stiffness;  ///< N/m, k̄_n A
-    double rest_length;       ///< m
-    double normal_damping;    ///< N s/m
-    double bend_damping;      ///< N m s/rad
-    double radius;            ///< m, R̄
-  };
-  std::vector<BondHot> bond_hot_;               ///< [M]
-  std::vector<Vec3> bond_force_;                ///< [M] N, force on i
-  std::vector<Vec3> bond_torque_i_;             ///< [M] N m
-  std::vector<Vec3> bond_torque_j_;             ///< [M] N m
+  std::vector<detail::BondHot> bond_hot_;   ///< [M]
+  std::vector<Vec3> bond_force_;            ///< [M] N, force on i
+  std::vector<Vec3> bond_torque_i_;         ///< [M] N m
+  std::vector<Vec3> bond_torque_j_;         ///< [M] N m
   std::vector<std::uint32_t> bond_inc_offset_;  ///< [N+1]
   std::vector<std::uint32_t> bond_inc_;  ///< [2M] bond id, top bit set when the particle is j
   // Old Verlet list kept across a rebuild to carry the contact state over.

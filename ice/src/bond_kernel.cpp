@@ -1,0 +1,195 @@
+// The bond law of bonds.hpp on packs of kBondLanes bonds (bond_kernel.hpp for the contract).
+// Compiled with -fno-math-errno (ice/CMakeLists.txt) so that sqrt vectorises; the results
+// are the same, only errno is not set.
+#include "bond_kernel.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "icedem/ice/laws.hpp"
+
+namespace icedem::ice::detail {
+
+namespace {
+
+constexpr int W = kBondLanes;
+
+/// kBondLanes doubles, one per lane (GCC/Clang vector extension: the compiler emits SSE2
+/// pairs in the portable build and AVX registers in the avx2 clone; every operation is the
+/// IEEE operation of each lane, so any width gives the same bits).
+typedef double D __attribute__((vector_size(W * sizeof(double))));
+typedef std::int64_t I __attribute__((vector_size(W * sizeof(double))));
+static_assert(sizeof(D) == W * sizeof(double));
+
+// A 3-vector of lanes, with Eigen's association: a·b = (a_x b_x + a_y b_y) + a_z b_z and
+// Eigen's cross product, so that each lane reproduces the Eigen scalar law bit for bit.
+struct V3 {
+  D x, y, z;
+};
+inline V3 operator+(V3 a, V3 b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3 operator-(V3 a, V3 b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline V3 operator*(D s, V3 a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline D dot(V3 a, V3 b) {
+  return (a.x * b.x + a.y * b.y) + a.z * b.z;
+}
+inline V3 cross(V3 a, V3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+/// √ per lane (correctly rounded, as std::sqrt).
+inline D sqrt(D v) {
+  D r;
+  for (int l = 0; l < W; ++l) r[l] = std::sqrt(v[l]);
+  return r;
+}
+inline D norm(V3 a) {
+  return sqrt(dot(a, a));
+}
+/// |v| per lane: the sign bit cleared, as std::abs.
+inline D abs(D v) {
+  return reinterpret_cast<D>(reinterpret_cast<I>(v) & std::numeric_limits<std::int64_t>::max());
+}
+/// v where keep, else u, per lane.
+inline V3 select(I keep, V3 v, V3 u) {
+  return {keep ? v.x : u.x, keep ? v.y : u.y, keep ? v.z : u.z};
+}
+
+/// Lane l of a 3-vector of lanes.
+inline void set(V3& to, int l, const Vec3& v) {
+  to.x[l] = v.x();
+  to.y[l] = v.y();
+  to.z[l] = v.z();
+}
+inline Vec3 get(const V3& from, int l) {
+  return {from.x[l], from.y[l], from.z[l]};
+}
+
+}  // namespace
+
+#if defined(__x86_64__) && !defined(__AVX2__) && defined(__GNUC__) && !defined(__clang__)
+// The portable build's SIMD is SSE2 (a lane vector is two registers); on CPUs with AVX2 the
+// avx2 clone runs (bonds 1.5x faster than SSE2 on the Snow Dragon bench, docs/performance.md).
+// Neither uses FMA (-ffp-contract=off), so both give the same bits. Not with clang (the
+// fuzz build), which refuses the 32-byte arguments of the helpers in a clone.
+__attribute__((target_clones("avx2", "default")))
+#endif
+void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
+  // Gather (lanes past `count` repeat bond ids[0]: computed, never stored).
+  V3 xi, xj, vi, vj, wi, wj, vdi, vdj, wdi, wdj, n_old, fs, ms;
+  D ri, rj, twist, kn, rest, cn, cb, rbar;
+  for (int l = 0; l < W; ++l) {
+    const std::uint32_t b = ids[l < count ? l : 0];
+    const BondHot& h = a.hot[b];
+    const std::uint32_t i = h.i, j = h.j;
+    set(xi, l, a.position[i]);
+    set(xj, l, a.position[j]);
+    set(vi, l, a.velocity[i]);
+    set(vj, l, a.velocity[j]);
+    set(wi, l, a.angular_velocity[i]);
+    set(wj, l, a.angular_velocity[j]);
+    set(vdi, l, a.damp_velocity[i]);
+    set(vdj, l, a.damp_velocity[j]);
+    set(wdi, l, a.damp_angular_velocity[i]);
+    set(wdj, l, a.damp_angular_velocity[j]);
+    set(n_old, l, a.normal[b]);
+    set(fs, l, a.shear_force[b]);
+    set(ms, l, a.bend_moment[b]);
+    ri[l] = a.radius[i];
+    rj[l] = a.radius[j];
+    twist[l] = a.twist_moment[b];
+    kn[l] = h.normal_stiffness;
+    rest[l] = h.rest_length;
+    cn[l] = h.normal_damping;
+    cb[l] = h.bend_damping;
+    rbar[l] = h.radius;
+  }
+  const double dt = a.dt;
+  constexpr double kInvPi = 1.0 / law::kPi;
+
+  // Stiffness of shear, twist and bending from k̄_n A, R̄ and the ratio (computeBonds).
+  const D r2 = rbar * rbar;
+  const D ks = kn * a.inv_ratio;
+  const D kt = 0.5 * ks * r2, kb = 0.25 * kn * r2;
+  const D inv_area = kInvPi / r2;  // 1/A
+  const V3 d = xj - xi;
+  const D dist = norm(d);
+  const D inv_dist = 1.0 / dist;
+  const V3 n = {d.x * inv_dist, d.y * inv_dist, d.z * inv_dist};
+
+  // Turn the stored shear force and bending moment with the bond frame: the exact
+  // rotation taking n_old to n (Rodrigues with k = n_old × n, sin = |k|, cos = c) ...
+  const D c = dot(n_old, n);
+  const V3 k = cross(n_old, n);
+  const D inv_1c = 1.0 / (1.0 + c);
+  fs = (c * fs + cross(k, fs)) + (dot(k, fs) * inv_1c) * k;
+  ms = (c * ms + cross(k, ms)) + (dot(k, ms) * inv_1c) * k;
+  // ... then the twist about n by the mean spin θ = ½(ω_i + ω_j)·n dt, as the Cayley
+  // rotation (orthogonal: magnitudes kept exactly; angle 2 atan(θ/2), error θ³/12).
+  // Lanes with θ = 0 keep their loads as they are.
+  const D half = 0.25 * dot(wi + wj, n) * dt;
+  const D den = 1.0 / (1.0 + half * half);
+  const D cs = (1.0 - half * half) * den, sn = 2.0 * half * den;
+  const I turn = half != 0.0;
+  fs = select(turn, cs * fs + sn * cross(n, fs), fs);
+  ms = select(turn, cs * ms + sn * cross(n, ms), ms);
+  fs = fs - dot(n, fs) * n;  // remove the rounding drift out of the shear plane
+  ms = ms - dot(n, ms) * n;
+
+  // Relative motion of j's glue point w.r.t. i's (contact point at l_i from x_i).
+  const D li = dist * ri / (ri + rj);
+  const D lj = dist - li;
+  const V3 vc = (vj - vi) - cross(lj * wj + li * wi, n);
+  const D vn = dot(vc, n);
+  const V3 vs = vc - vn * n;
+  const V3 wr = wj - wi;
+  const D wn = dot(wr, n);
+  const V3 ws = wr - wn * n;
+
+  // Elastic loads (on j): total normal, incremental shear and moments.
+  const D fn = kn * (dist - rest);
+  fs = fs - (ks * dt) * vs;
+  const D mn = twist - kt * wn * dt;
+  ms = ms - (kb * dt) * ws;
+  // [1], [2] with R̄/I = 4/(π R̄³), R̄/J = 2/(π R̄³).
+  const D inv_r = 1.0 / rbar;
+  const D sigma = (fn + 4.0 * norm(ms) * inv_r) * inv_area;
+  const D tau = (norm(fs) + 2.0 * abs(mn) * inv_r) * inv_area;
+
+  // With the viscous parts (not stored; predicted full-step rates): force on i =
+  // F_n n - F_s, moment on j M.
+  const V3 vcd = (vdj - vdi) - cross(lj * wdj + li * wdi, n);
+  const D vnd = dot(vcd, n);
+  const V3 vsd = vcd - vnd * n;
+  const V3 wrd = wdj - wdi;
+  const D wnd = dot(wrd, n);
+  const V3 wsd = wrd - wnd * n;
+  const D fn_tot = fn + cn * vnd;
+  const V3 fs_tot = fs - (cn * a.cs_factor) * vsd;
+  const V3 m_tot = ((mn - cb * a.ct_factor * wnd) * n + ms) - cb * wsd;
+  const V3 fi = fn_tot * n - fs_tot;
+  const V3 nxf = cross(n, fi);
+  const V3 ti = li * nxf - m_tot, tj = lj * nxf + m_tot;
+
+  // Scatter.
+  for (int l = 0; l < count; ++l) {
+    const std::uint32_t b = ids[l];
+    a.normal[b] = get(n, l);
+    a.normal_force[b] = fn[l];
+    a.shear_force[b] = get(fs, l);
+    a.twist_moment[b] = mn[l];
+    a.bend_moment[b] = get(ms, l);
+    a.sigma_max[b] = sigma[l];
+    a.tau_max[b] = tau[l];
+    a.force[b] = get(fi, l);
+    a.torque_i[b] = get(ti, l);
+    a.torque_j[b] = get(tj, l);
+  }
+}
+
+}  // namespace icedem::ice::detail

@@ -1,0 +1,50 @@
+// The parallel-bond update of IceSolver::computeBonds, four bonds at a time (internal to ice/).
+//
+// updateBondPack gathers up to kBondLanes intact bonds into lane arrays, computes their
+// loads in one SIMD loop (the law of bonds.hpp, paper Fig. 2a, [1], [2]) and scatters the
+// results. The arithmetic is the scalar law's, operation for operation and in the same
+// association (no FMA contraction in the portable build), so the results are bitwise those
+// of one bond at a time, whatever the grouping of bonds into packs and on any SIMD width.
+#pragma once
+
+#include <cstdint>
+
+#include "icedem/ice/solver.hpp"
+
+namespace icedem::ice::detail {
+
+inline constexpr int kBondLanes = 4;
+
+/// Raw arrays and constants the bond kernel reads and writes ([N] per particle, [M] per bond).
+struct BondArrays {
+  // Read.
+  const Vec3* position;               ///< [N] m
+  const Vec3* velocity;               ///< [N] m/s, v_{n-1/2} (increments)
+  const Vec3* angular_velocity;       ///< [N] rad/s, ω_{n-1/2}
+  const Vec3* damp_velocity;          ///< [N] m/s, predicted v_n (dashpots)
+  const Vec3* damp_angular_velocity;  ///< [N] rad/s, predicted ω_n
+  const double* radius;               ///< [N] m
+  const BondHot* hot;                 ///< [M]
+  // Read and written (elastic state, bonds.hpp BondState).
+  double* normal_force;  ///< [M] N
+  Vec3* shear_force;     ///< [M] N
+  double* twist_moment;  ///< [M] N m
+  Vec3* bend_moment;     ///< [M] N m
+  Vec3* normal;          ///< [M]
+  // Written.
+  double* sigma_max;  ///< [M] Pa
+  double* tau_max;    ///< [M] Pa
+  Vec3* force;        ///< [M] N, on i (on j: the opposite)
+  Vec3* torque_i;     ///< [M] N m
+  Vec3* torque_j;     ///< [M] N m
+  // Constants.
+  double dt;         ///< s, the step the increments span
+  double inv_ratio;  ///< 1 / (k̄_n / k̄_s)
+  double cs_factor;  ///< c_s / c_n = √(1/ratio)
+  double ct_factor;  ///< c_t / c_b = √(2/ratio)
+};
+
+/// Updates bonds ids[0..count), 1 ≤ count ≤ kBondLanes, all intact.
+void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count);
+
+}  // namespace icedem::ice::detail
