@@ -70,7 +70,8 @@ void Progress::finish() {
 void Progress::print(bool final_line) {
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   char eta[32];
-  formatDuration(fraction_ > 0 ? elapsed * (1.0 - fraction_) / fraction_ : NAN, eta);
+  const double done_here = fraction_ - options_.start_fraction;
+  formatDuration(done_here > 0 ? elapsed * (1.0 - fraction_) / done_here : NAN, eta);
   char line[256];
   int n = std::snprintf(
       line, sizeof line, "t %.2f s | travel %.1f m (%.1f%%) | %.0f steps/s | ETA %s | R %.1f kN",

@@ -24,6 +24,9 @@ class Progress {
     double plain_interval = 10.0;  ///< s between plain lines
     double tty_interval = 0.2;     ///< s between redraws of the TTY line
     std::FILE* stream = nullptr;   ///< nullptr: stderr
+    /// Fraction of the run done before this process started (a resumed run): the ETA
+    /// extrapolates this process's own rate, (1 - f) / (f - start_fraction) × elapsed.
+    double start_fraction = 0.0;
   };
 
   Progress();  ///< Auto mode on stderr, default intervals

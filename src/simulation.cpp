@@ -503,11 +503,12 @@ void Simulation::resetPhaseTimes() {
 RunOutcome Simulation::run() {
   Impl& s = *impl_;
   const auto wall_start = Clock::now();
-  Progress::Options progress_options;
-  if (!s.options.show_progress) progress_options.mode = Progress::Mode::Off;
-  Progress progress(progress_options);
   const double end_time = s.travel_goal / s.config.ship.speed;
   const auto total_steps = static_cast<long>(std::ceil(end_time / s.dt - 1e-9));
+  Progress::Options progress_options;
+  if (!s.options.show_progress) progress_options.mode = Progress::Mode::Off;
+  progress_options.start_fraction = static_cast<double>(s.steps) / total_steps;  // resumed
+  Progress progress(progress_options);
   const double load_interval = s.config.output.load_interval;
   const double snapshot_interval = s.config.output.snapshot_interval;
   const double checkpoint_interval = s.config.output.checkpoint_interval;

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 namespace icedem::app {
 namespace {
@@ -37,6 +39,35 @@ TEST(Progress, PlainLinesCarryTimeTravelRateEtaAndResistance) {
   EXPECT_NE(s.find("R -2.0 kN"), std::string::npos) << s;
   EXPECT_EQ(s.find('\r'), std::string::npos);
   EXPECT_GE(std::count(s.begin(), s.end(), '\n'), 2);
+}
+
+// A resumed run starts at fraction f0 > 0: the ETA extrapolates the rate of this process,
+// elapsed × (1 - f) / (f - f0), not elapsed × (1 - f) / f (which would take the part done
+// before the resume as done in this process's elapsed time).
+TEST(Progress, EtaOfAResumedRunCountsOnlyThisProcesssProgress) {
+  std::FILE* f = std::tmpfile();
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  double e_min = 0.0, e_max = 0.0;
+  {
+    Progress::Options o{Progress::Mode::Plain, 0.0, 0.2, f};
+    o.start_fraction = 0.5;
+    Progress p(o);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    e_min = std::chrono::duration<double>(Clock::now() - t0).count();
+    p.update(1.0, 1.0, 0.5 + 1e-4, 100.0, 0.0);  // 1e-4 of the run in e: 4999 e to go
+    e_max = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  const std::string s = contents(f);
+  std::fclose(f);
+  const auto at = s.find("ETA ");
+  ASSERT_NE(at, std::string::npos) << s;
+  int h = 0, m = 0, sec = 0;
+  ASSERT_EQ(std::sscanf(s.c_str() + at, "ETA %d:%d:%d", &h, &m, &sec), 3) << s;
+  const double eta = 3600.0 * h + 60.0 * m + sec;
+  const double k = (1.0 - (0.5 + 1e-4)) / 1e-4;
+  EXPECT_GE(eta, std::floor(k * e_min) - 1.0) << s;  // from 0.5: ~0.5 s of ETA
+  EXPECT_LE(eta, k * e_max + 1.0) << s;
 }
 
 TEST(Progress, PlainModeRateLimited) {
