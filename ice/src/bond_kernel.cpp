@@ -60,6 +60,22 @@ inline V3 select(I keep, V3 v, V3 u) {
   return {keep ? v.x : u.x, keep ? v.y : u.y, keep ? v.z : u.z};
 }
 
+/// Motion of j's glue point relative to i's, split along the bond normal n and across it:
+/// velocity v_c = v_j - v_i - (l_j ω_j + l_i ω_i) × n, spin ω_r = ω_j - ω_i.
+struct Relative {
+  D vn;   ///< m/s, v_c · n
+  V3 vs;  ///< m/s, v_c - (v_c · n) n
+  D wn;   ///< rad/s, ω_r · n
+  V3 ws;  ///< rad/s, ω_r - (ω_r · n) n
+};
+inline Relative relativeMotion(V3 vi, V3 vj, V3 wi, V3 wj, D li, D lj, V3 n) {
+  const V3 vc = (vj - vi) - cross(lj * wj + li * wi, n);
+  const D vn = dot(vc, n);
+  const V3 wr = wj - wi;
+  const D wn = dot(wr, n);
+  return {vn, vc - vn * n, wn, wr - wn * n};
+}
+
 /// Lane l of a 3-vector of lanes.
 inline void set(V3& to, int l, const Vec3& v) {
   to.x[l] = v.x();
@@ -87,16 +103,15 @@ void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
     const std::uint32_t b = ids[l < count ? l : 0];
     const BondHot& h = a.hot[b];
     const std::uint32_t i = h.i, j = h.j;
-    set(xi, l, a.position[i]);
-    set(xj, l, a.position[j]);
-    set(vi, l, a.velocity[i]);
-    set(vj, l, a.velocity[j]);
-    set(wi, l, a.angular_velocity[i]);
-    set(wj, l, a.angular_velocity[j]);
-    set(vdi, l, a.damp_velocity[i]);
-    set(vdj, l, a.damp_velocity[j]);
-    set(wdi, l, a.damp_angular_velocity[i]);
-    set(wdj, l, a.damp_angular_velocity[j]);
+    const auto both = [&](V3& at_i, V3& at_j, const Vec3* field) {
+      set(at_i, l, field[i]);
+      set(at_j, l, field[j]);
+    };
+    both(xi, xj, a.position);
+    both(vi, vj, a.velocity);
+    both(wi, wj, a.angular_velocity);
+    both(vdi, vdj, a.damp_velocity);
+    both(wdi, wdj, a.damp_angular_velocity);
     set(n_old, l, a.normal[b]);
     set(fs, l, a.shear_force[b]);
     set(ms, l, a.bend_moment[b]);
@@ -144,12 +159,7 @@ void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
   // Relative motion of j's glue point w.r.t. i's (contact point at l_i from x_i).
   const D li = dist * ri / (ri + rj);
   const D lj = dist - li;
-  const V3 vc = (vj - vi) - cross(lj * wj + li * wi, n);
-  const D vn = dot(vc, n);
-  const V3 vs = vc - vn * n;
-  const V3 wr = wj - wi;
-  const D wn = dot(wr, n);
-  const V3 ws = wr - wn * n;
+  const auto [vn, vs, wn, ws] = relativeMotion(vi, vj, wi, wj, li, lj, n);
 
   // Elastic loads (on j): total normal, incremental shear and moments.
   const D fn = kn * (dist - rest);
@@ -163,12 +173,7 @@ void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
 
   // With the viscous parts (not stored; predicted full-step rates): force on i =
   // F_n n - F_s, moment on j M.
-  const V3 vcd = (vdj - vdi) - cross(lj * wdj + li * wdi, n);
-  const D vnd = dot(vcd, n);
-  const V3 vsd = vcd - vnd * n;
-  const V3 wrd = wdj - wdi;
-  const D wnd = dot(wrd, n);
-  const V3 wsd = wrd - wnd * n;
+  const auto [vnd, vsd, wnd, wsd] = relativeMotion(vdi, vdj, wdi, wdj, li, lj, n);
   const D fn_tot = fn + cn * vnd;
   const V3 fs_tot = fs - (cn * a.cs_factor) * vsd;
   const V3 m_tot = ((mn - cb * a.ct_factor * wnd) * n + ms) - cb * wsd;
