@@ -456,6 +456,7 @@ Simulation::~Simulation() = default;
 
 void Simulation::step() {
   impl_->step();
+  impl_->checkOrThrow();  // as in the run loop, so that a bench times what a run does
 }
 void Simulation::writeCheckpoint() {
   impl_->writer->flush();
@@ -492,7 +493,7 @@ nlohmann::json Simulation::phaseTimes() const {
   return {{"neighbours", t.neighbours}, {"contacts", t.contacts}, {"bonds", t.bonds},
           {"water", t.water},           {"boundary", t.boundary}, {"hull_query", c.query},
           {"hull_narrow", c.narrow},    {"hull_force", c.force},  {"integrate", t.integrate},
-          {"fracture", t.fracture}};
+          {"fracture", t.fracture},     {"check", t.check}};
 }
 
 void Simulation::resetPhaseTimes() {

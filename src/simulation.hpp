@@ -56,7 +56,8 @@ class Simulation {
   /// Writes DIR/checkpoint.h5 now (after flushing results.h5): the state between two steps.
   void writeCheckpoint();
 
-  /// Advances the whole system by one time step (all phases, in order).
+  /// Advances the whole system by one time step (all phases, in order) and runs the
+  /// divergence guard as the run loop does (throws DivergenceError).
   void step();
 
   double timeStep() const;

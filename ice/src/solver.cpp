@@ -35,6 +35,22 @@ void parallelFor(std::int64_t n, int threads, std::int64_t min_items, Body&& bod
   for (std::int64_t i = 0; i < n; ++i) body(i);
 }
 
+/// The smallest i in [0, n) with pred(i) true, else n: split like parallelFor, so the
+/// answer (the first offender, as a serial scan finds it) does not depend on the threads.
+template <class Pred>
+std::int64_t firstWhere(std::int64_t n, int threads, std::int64_t min_items, Pred&& pred) {
+  if (threads <= 1 || n <= min_items) {
+    for (std::int64_t i = 0; i < n; ++i)
+      if (pred(i)) return i;
+    return n;
+  }
+  std::int64_t first = n;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : first)
+  for (std::int64_t i = 0; i < n; ++i)
+    if (i < first && pred(i)) first = i;
+  return first;
+}
+
 /// Adds the time since `start` to `acc` on scope exit.
 struct PhaseTimer {
   double& acc;
@@ -152,10 +168,10 @@ void IceSolver::initialise(Scene scene) {
   boundary_k_ = std::isnan(params_.boundary.vertical_stiffness)
                     ? params_.contact.normal_stiffness
                     : params_.boundary.vertical_stiffness;
-  const double r_min = n ? *std::min_element(model_.radius.begin(), model_.radius.end()) : 1.0;
+  r_min_ = n ? *std::min_element(model_.radius.begin(), model_.radius.end()) : 1.0;
   // Skin 0.2 r_min: a rebuild every ~0.1 r_min of travel of the fastest particle; the
   // candidate list of a hexagonal sheet then holds only its touching neighbours.
-  skin_ = 0.2 * r_min;
+  skin_ = 0.2 * r_min_;
 
   boundary_ids_.clear();
   for (std::uint32_t i = 0; i < n; ++i)
@@ -239,6 +255,7 @@ void IceSolver::buildBonds(std::vector<std::array<std::uint32_t, 2>> pairs) {
   bond_force_.assign(m, Vec3::Zero());
   bond_torque_i_.assign(m, Vec3::Zero());
   bond_torque_j_.assign(m, Vec3::Zero());
+  break_chunks_.assign((m + kBreakChunk - 1) / kBreakChunk, 0);
   buildIncidence(
       n, m, [&](std::uint32_t k) { return b.pairs[k]; }, bond_inc_offset_, bond_inc_, inc_cursor_);
 }
@@ -1006,23 +1023,41 @@ void IceSolver::integrate(double dt) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Failure [1], [2]: serial scan (cheap compares) so the record order is the bond order.
+// Failure [1], [2]: the chunks of kBreakChunk bonds that hold a bond over a strength are
+// found in parallel, then scanned in order, so the record order is the bond order.
 void IceSolver::breakBonds(double time, std::vector<BondBreak>& breaks) {
   PhaseTimer t{times_.fracture};
   if (breaks.capacity() < 256) breaks.reserve(256);
   const double st = params_.bond.tensile_strength;
   const double ss = params_.bond.shear_strength;
   BondState& bs = bond_state_;
-  const auto count = bond_model_.size();
-  for (std::uint32_t b = 0; b < count; ++b) {
-    if (!bs.intact[b] || (bs.sigma_max[b] < st && bs.tau_max[b] < ss)) continue;
-    const double rt = bs.sigma_max[b] / st, rs = bs.tau_max[b] / ss;
-    bs.intact[b] = 0;
-    const auto [i, j] = bond_model_.pairs[b];
-    const Vec3 d = state_.position[j] - state_.position[i];
-    const double ri = model_.radius[i], rj = model_.radius[j];
-    breaks.push_back({time, b, static_cast<std::uint8_t>(rt >= rs ? 0 : 1),
-                      state_.position[i] + d * (ri / (ri + rj))});
+  const std::uint8_t* intact = bs.intact.data();
+  const double* sigma = bs.sigma_max.data();
+  const double* tau = bs.tau_max.data();
+  const auto count = static_cast<std::int64_t>(bond_model_.size());
+  auto over = [&](std::int64_t b) { return intact[b] && (sigma[b] >= st || tau[b] >= ss); };
+  std::uint8_t* flagged = break_chunks_.data();
+  const auto chunks = static_cast<std::int64_t>(break_chunks_.size());
+  parallelFor(chunks, threads_, parallel_min_ / kBreakChunk, [&](std::int64_t c) {
+    std::uint8_t any = 0;
+    const std::int64_t end = std::min(count, (c + 1) * kBreakChunk);
+    for (std::int64_t b = c * kBreakChunk; b < end; ++b) any |= over(b);
+    flagged[c] = any;
+  });
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    if (!flagged[c]) continue;
+    const std::int64_t end = std::min(count, (c + 1) * kBreakChunk);
+    for (std::int64_t b = c * kBreakChunk; b < end; ++b) {
+      if (!over(b)) continue;
+      const double rt = sigma[b] / st, rs = tau[b] / ss;
+      bs.intact[b] = 0;
+      const auto [i, j] = bond_model_.pairs[b];
+      const Vec3 d = state_.position[j] - state_.position[i];
+      const double ri = model_.radius[i], rj = model_.radius[j];
+      breaks.push_back({time, static_cast<std::uint32_t>(b),
+                        static_cast<std::uint8_t>(rt >= rs ? 0 : 1),
+                        state_.position[i] + d * (ri / (ri + rj))});
+    }
   }
 }
 
@@ -1037,39 +1072,54 @@ void IceSolver::step(double dt, double time, std::vector<BondBreak>& breaks) {
 }
 
 StepCheck IceSolver::check() const {
+  PhaseTimer t{times_.check};
   StepCheck out;
-  const std::uint32_t n = model_.size();
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (!state_.position[i].allFinite() || !state_.velocity[i].allFinite() ||
-        !state_.angular_velocity[i].allFinite()) {
-      out.ok = false;
-      out.particle = i;
+  const Vec3* x = state_.position.data();
+  const Vec3* v = state_.velocity.data();
+  const Vec3* w = state_.angular_velocity.data();
+  const double* rad = model_.radius.data();
+  const double dt = dt_prev_;
+  // A step longer than a tenth of the radius: the explicit scheme no longer resolves it.
+  auto bad = [&](std::int64_t i) {
+    return !(x[i].allFinite() && v[i].allFinite() && w[i].allFinite()) ||
+           v[i].norm() * dt > 0.1 * rad[i];
+  };
+  const auto n = static_cast<std::int64_t>(model_.size());
+  const std::int64_t i = firstWhere(n, threads_, parallel_min_, bad);
+  if (i < n) {
+    out.ok = false;
+    out.particle = static_cast<std::uint32_t>(i);
+    if (!(x[i].allFinite() && v[i].allFinite() && w[i].allFinite())) {
       out.reason = "position or velocity is NaN or infinite";
       return out;
     }
-    const double step = state_.velocity[i].norm() * dt_prev_;
-    if (step > 0.1 * model_.radius[i]) {
-      std::ostringstream os;
-      os << "moves " << step << " m per step, more than a tenth of its radius (" << model_.radius[i]
-         << " m): kinetic energy runaway";
-      out.ok = false;
-      out.particle = i;
-      out.reason = os.str();
-      return out;
-    }
+    std::ostringstream os;
+    os << "moves " << v[i].norm() * dt << " m per step, more than a tenth of its radius (" << rad[i]
+       << " m): kinetic energy runaway";
+    out.reason = os.str();
+    return out;
   }
-  for (std::size_t p = 0; p < contacts_.pairs.size(); ++p) {
-    const auto [i, j] = contacts_.pairs[p];
-    const double limit = 0.5 * std::min(model_.radius[i], model_.radius[j]);
-    if (contacts_.overlap[p] > limit) {
-      std::ostringstream os;
-      os << "overlaps particle " << j << " by " << contacts_.overlap[p]
-         << " m, more than half the smaller radius (" << limit << " m)";
-      out.ok = false;
-      out.particle = i;
-      out.reason = os.str();
-      return out;
-    }
+  const auto* pairs = contacts_.pairs.data();
+  const double* overlap = contacts_.overlap.data();
+  // overlap > r_min/2 is necessary (r_min <= either radius) and streams one array; only
+  // such rare pairs gather their radii.
+  const double half_r_min = 0.5 * r_min_;
+  auto deep = [&](std::int64_t p) {
+    if (!(overlap[p] > half_r_min)) return false;
+    const auto [a, b] = pairs[p];
+    return overlap[p] > 0.5 * std::min(rad[a], rad[b]);
+  };
+  const auto count = static_cast<std::int64_t>(contacts_.pairs.size());
+  const std::int64_t p = firstWhere(count, threads_, parallel_min_, deep);
+  if (p < count) {
+    const auto [a, b] = pairs[p];
+    const double limit = 0.5 * std::min(rad[a], rad[b]);
+    std::ostringstream os;
+    os << "overlaps particle " << b << " by " << overlap[p]
+       << " m, more than half the smaller radius (" << limit << " m)";
+    out.ok = false;
+    out.particle = a;
+    out.reason = os.str();
   }
   return out;
 }

@@ -188,6 +188,53 @@ TEST(Solver, CheckReportsNaNAndDeepOverlap) {
   EXPECT_NE(c.reason.find("overlaps"), std::string::npos);
 }
 
+TEST(Solver, CheckReportsTheLowestNumberedOffenderOnAnyThreadCount) {
+  IceParams p;
+  for (const int threads : {1, 2}) {
+    IceSolver s(p, smallSheet(p, 40.0, 20.0));
+    ASSERT_GT(s.particles().size(), 2000u);
+    s.setThreads(threads);
+    s.setParallelThreshold(0);
+    s.beginStep();
+    s.computeContacts();
+    EXPECT_TRUE(s.check().ok) << threads;
+    // The second half of the particles goes to the second thread; a serial scan finds 1500.
+    s.state().velocity[s.particles().size() - 3].z() = std::nan("");
+    s.setLastStep(1e-4);
+    s.state().velocity[1500].x() = 1e4;  // 1 m per step, more than r/10
+    auto c = s.check();
+    EXPECT_FALSE(c.ok);
+    EXPECT_EQ(c.particle, 1500u) << threads;
+    EXPECT_NE(c.reason.find("kinetic energy runaway"), std::string::npos) << c.reason;
+  }
+}
+
+TEST(Solver, BreaksAreRecordedInBondOrderOnAnyThreadCount) {
+  IceParams p;
+  for (const int threads : {1, 2}) {
+    IceSolver s(p, smallSheet(p, 40.0, 20.0));
+    s.setThreads(threads);
+    s.setParallelThreshold(0);
+    auto& bs = s.bondState();
+    const std::uint32_t m = s.bondModel().size();
+    ASSERT_GT(m, 5000u);
+    // In different chunks of the parallel search, at the edges of one, and a broken bond.
+    const std::vector<std::uint32_t> over = {3, 1023, 1024, 4000, m - 1};
+    for (const auto b : over) bs.sigma_max[b] = 2.0 * p.bond.tensile_strength;
+    bs.tau_max[4000] = 5.0 * p.bond.shear_strength;  // shear dominates: mode 1
+    bs.intact[2500] = 0;
+    bs.sigma_max[2500] = 2.0 * p.bond.tensile_strength;
+    std::vector<BondBreak> breaks;
+    s.breakBonds(1.0, breaks);
+    ASSERT_EQ(breaks.size(), over.size()) << threads;
+    for (std::size_t k = 0; k < over.size(); ++k) {
+      EXPECT_EQ(breaks[k].bond, over[k]) << threads;
+      EXPECT_EQ(breaks[k].mode, over[k] == 4000 ? 1 : 0) << over[k];
+      EXPECT_FALSE(bs.intact[over[k]]);
+    }
+  }
+}
+
 TEST(Solver, RejectsBadBondIndices) {
   IceParams p;
   Scene sc = twoSpheres(p, 0.3, 0.0, 0.0);

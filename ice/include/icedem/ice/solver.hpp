@@ -111,8 +111,9 @@ struct PhaseTimes {
   double boundary = 0.0;
   double integrate = 0.0;
   double fracture = 0.0;
+  double check = 0.0;  ///< check(): the divergence guard
   double total() const {
-    return neighbours + contacts + bonds + water + boundary + integrate + fracture;
+    return neighbours + contacts + bonds + water + boundary + integrate + fracture + check;
   }
 };
 
@@ -218,9 +219,11 @@ class IceSolver {
   /// stamped time + dt, when the loads that broke them act).
   void step(double dt, double time, std::vector<BondBreak>& breaks);
 
-  /// Cheap status (the loop calls it every N steps): NaN/Inf in positions or velocities,
-  /// an ice-ice overlap above half the smaller radius, or a particle moving more than a
-  /// tenth of its radius per step (the explicit scheme no longer resolves its contacts).
+  /// Cheap status (the run loop calls it every step, on the solver's threads): NaN/Inf in
+  /// positions or velocities, an ice-ice overlap above half the smaller radius, or a
+  /// particle moving more than a tenth of its radius per step (the explicit scheme no
+  /// longer resolves its contacts). Reports the lowest-numbered offender, as a serial scan
+  /// would, whatever the thread count. Timed in phaseTimes().check.
   StepCheck check() const;
 
   // ---- checkpoints (the rest of the state is state(), bondState() and lastStep()) ----
@@ -299,6 +302,7 @@ class IceSolver {
   double zeta_contact_ = 0.0;  ///< [D1] of contact.restitution
   double boundary_k_ = 0.0;    ///< N/m
   double skin_ = 0.0;          ///< m, Verlet skin
+  double r_min_ = 1.0;         ///< m, the smallest radius
   double dt_prev_ = 0.0;       ///< s, dt of the last integrate
 
   std::vector<Vec3> damp_velocity_;          ///< [N] m/s, v_{n-1/2} + F_{n-1} dt/(2m)
@@ -316,6 +320,8 @@ class IceSolver {
   std::vector<Vec3> bond_torque_j_;         ///< [M] N m
   std::vector<std::uint32_t> bond_inc_offset_;  ///< [N+1]
   std::vector<std::uint32_t> bond_inc_;  ///< [2M] bond id, top bit set when the particle is j
+  static constexpr std::int64_t kBreakChunk = 1024;
+  std::vector<std::uint8_t> break_chunks_;  ///< [M/kBreakChunk] 1: holds a bond to break
   // Old Verlet list kept across a rebuild to carry the contact state over.
   std::vector<std::uint32_t> old_offsets_;
   std::vector<std::uint32_t> old_neighbours_;
@@ -339,7 +345,7 @@ class IceSolver {
 
   int threads_ = 1;
   std::int64_t parallel_min_ = 4096;
-  PhaseTimes times_;
+  mutable PhaseTimes times_;  ///< check() is const but timed too
 };
 
 }  // namespace icedem::ice
