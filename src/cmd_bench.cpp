@@ -55,6 +55,14 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
   cmd->callback([args, &globals] {
     const auto dir =
         std::filesystem::temp_directory_path() / ("icedem-bench-" + std::to_string(::getpid()));
+    // The scratch directory goes on every exit, a refused case or a diverged step too.
+    struct RemoveOnExit {
+      std::filesystem::path path;
+      ~RemoveOnExit() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+      }
+    } scratch{dir};
     std::filesystem::path file = args->case_file;
     CaseConfig config;
     RunOptions options;
@@ -68,9 +76,15 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       config = loadCaseFromString(checkpoint->case_toml,
                                   std::filesystem::path(args->from_dir) / "case.toml", {});
       // Resume into a scratch copy so that DIR's results stay untouched.
+      const auto results = std::filesystem::path(args->from_dir) / "results.h5";
+      if (!std::filesystem::is_regular_file(results)) {
+        throw InputError(fmt::format(
+            "bench --from {}: {} is missing; the checkpoint resumes into the run's results, "
+            "so give the whole run directory",
+            args->from_dir, results.string()));
+      }
       std::filesystem::create_directories(dir);
-      std::filesystem::copy_file(std::filesystem::path(args->from_dir) / "results.h5",
-                                 dir / "results.h5");
+      std::filesystem::copy_file(results, dir / "results.h5");
       options.resume = std::move(checkpoint);
       file = checkpointPath(args->from_dir);
     } else {
@@ -115,8 +129,6 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       out["peak_memory_mib"] = peakMemoryMiB();
       out["git_commit"] = git_commit;
     }
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
     if (globals.json) {
       printJson(out);
       return;

@@ -395,6 +395,19 @@ TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
   EXPECT_GT(j["particle_steps_per_second"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(dir / "run" / "checkpoint.h5"));
   EXPECT_EQ(fs::last_write_time(dir / "run" / "results.h5"), before) << "bench modified the run";
+
+  // A checkpoint copied without its run's results.h5: a clear input error (exit 2) that
+  // names the missing file, and no scratch directory left behind.
+  fs::create_directories(dir / "lone");
+  fs::copy_file(dir / "run" / "checkpoint.h5", dir / "lone" / "checkpoint.h5");
+  const auto lone_log = dir / "lone.log";
+  const pid_t pid = spawn({"bench", "--from", (dir / "lone").string(), "--steps", "5"}, lone_log);
+  EXPECT_EQ(waitExit(pid), 2);
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / ("icedem-bench-" + std::to_string(pid))));
+  const std::string text = slurp(lone_log);
+  EXPECT_NE(text.find((dir / "lone" / "results.h5").string() + " is missing"), std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("filesystem error"), std::string::npos) << text;
 }
 
 }  // namespace
