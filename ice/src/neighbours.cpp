@@ -108,7 +108,7 @@ void NeighbourList::build(std::span<const Vec3> x, std::span<const double> r, do
     }
   };
   const auto ni = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) num_threads(threads) if (ni > 4096)
+#pragma omp parallel for schedule(guided) num_threads(threads) if (ni > 4096)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::uint32_t>(ii);
     std::uint32_t count = 0;
@@ -118,7 +118,7 @@ void NeighbourList::build(std::span<const Vec3> x, std::span<const double> r, do
   for (std::uint32_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
   if (neighbours_.capacity() < offsets_[n]) neighbours_.reserve(offsets_[n] + offsets_[n] / 2 + 64);
   neighbours_.resize(offsets_[n]);  // (50 % headroom when it grows as broken ice packs)
-#pragma omp parallel for schedule(static) num_threads(threads) if (ni > 4096)
+#pragma omp parallel for schedule(guided) num_threads(threads) if (ni > 4096)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::uint32_t>(ii);
     std::uint32_t* out = neighbours_.data() + offsets_[i];
@@ -161,7 +161,7 @@ bool NeighbourList::needsRebuild(std::span<const Vec3> x, int threads) const {
       if ((x[i] - built_at_[i]).squaredNorm() > limit2) return true;
     return false;
   }
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : moved)
+#pragma omp parallel for schedule(guided) num_threads(threads) reduction(| : moved)
   for (std::int64_t i = 0; i < n; ++i) {
     if ((x[i] - built_at_[i]).squaredNorm() > limit2) moved |= 1;
   }

@@ -21,17 +21,19 @@ double now() {
   return omp_get_wtime();
 }
 
-/// Runs body(i) for i in [0, n): on `threads` OpenMP threads with a static schedule when
-/// n > min_items, else inline on the caller (a fork/join, even with an `if` clause,
-/// costs microseconds). Each i is computed by exactly one thread, so results do not
-/// depend on the split.
+/// Runs body(i) for i in [0, n): on `threads` OpenMP threads when n > min_items, else
+/// inline on the caller (a fork/join, even with an `if` clause, costs microseconds). Each i
+/// is computed by exactly one thread, so results do not depend on the split. The schedule
+/// is guided (large chunks first, then smaller ones to whichever thread is free): cores of
+/// unequal speed, as a VM's vCPUs or a laptop's performance and efficiency cores, then
+/// finish together instead of the fast one waiting at the barrier (docs/performance.md).
 template <class Body>
 void parallelFor(std::int64_t n, int threads, std::int64_t min_items, Body&& body) {
   if (threads <= 1 || n <= min_items) {
     for (std::int64_t i = 0; i < n; ++i) body(i);
     return;
   }
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(guided) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) body(i);
 }
 
@@ -45,7 +47,7 @@ std::int64_t firstWhere(std::int64_t n, int threads, std::int64_t min_items, Pre
     return n;
   }
   std::int64_t first = n;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : first)
+#pragma omp parallel for schedule(guided) num_threads(threads) reduction(min : first)
   for (std::int64_t i = 0; i < n; ++i)
     if (i < first && pred(i)) first = i;
   return first;
@@ -687,13 +689,13 @@ void IceSolver::beginStep() {
     if (threads_ <= 1 || na <= parallel_min_) {
       for (std::int64_t k = 0; k < na; ++k) moved |= body(ids[k]);
     } else {
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(| : moved)
+#pragma omp parallel for schedule(guided) num_threads(threads_) reduction(| : moved)
       for (std::int64_t k = 0; k < na; ++k) moved |= body(ids[k]);
     }
   } else if (threads_ <= 1 || n <= parallel_min_) {
     for (std::int64_t i = 0; i < n; ++i) moved |= body(i);
   } else {
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(| : moved)
+#pragma omp parallel for schedule(guided) num_threads(threads_) reduction(| : moved)
     for (std::int64_t i = 0; i < n; ++i) moved |= body(i);
   }
   if (moved || !have_list) rebuildContacts();
@@ -1080,7 +1082,13 @@ StepCheck IceSolver::check() const {
   const double* rad = model_.radius.data();
   const double dt = dt_prev_;
   // A step longer than a tenth of the radius: the explicit scheme no longer resolves it.
+  // The cheap tests first: a finite sum means every component is finite (NaN and ±Inf
+  // propagate), and |v|² dt² > 0.0099 r² is implied by |v| dt > 0.1 r (1 % margin for
+  // rounding); only the rare particles past them take the exact tests.
+  const double dt2 = dt * dt;
   auto bad = [&](std::int64_t i) {
+    const bool finite = std::isfinite(x[i].sum() + v[i].sum() + w[i].sum());
+    if (finite && !(v[i].squaredNorm() * dt2 > 0.0099 * rad[i] * rad[i])) return false;
     return !(x[i].allFinite() && v[i].allFinite() && w[i].allFinite()) ||
            v[i].norm() * dt > 0.1 * rad[i];
   };
