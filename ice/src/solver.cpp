@@ -1037,7 +1037,8 @@ void IceSolver::breakBonds(double time, std::vector<BondBreak>& breaks) {
   const double* sigma = bs.sigma_max.data();
   const double* tau = bs.tau_max.data();
   const auto count = static_cast<std::int64_t>(bond_model_.size());
-  auto over = [&](std::int64_t b) { return intact[b] && (sigma[b] >= st || tau[b] >= ss); };
+  // Not "below both strengths" (a NaN load counts as over, as in the serial scan before).
+  auto over = [&](std::int64_t b) { return intact[b] && !(sigma[b] < st && tau[b] < ss); };
   std::uint8_t* flagged = break_chunks_.data();
   const auto chunks = static_cast<std::int64_t>(break_chunks_.size());
   parallelFor(chunks, threads_, parallel_min_ / kBreakChunk, [&](std::int64_t c) {

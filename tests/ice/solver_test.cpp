@@ -219,8 +219,9 @@ TEST(Solver, BreaksAreRecordedInBondOrderOnAnyThreadCount) {
     const std::uint32_t m = s.bondModel().size();
     ASSERT_GT(m, 5000u);
     // In different chunks of the parallel search, at the edges of one, and a broken bond.
-    const std::vector<std::uint32_t> over = {3, 1023, 1024, 4000, m - 1};
+    const std::vector<std::uint32_t> over = {3, 1023, 1024, 3000, 4000, m - 1};
     for (const auto b : over) bs.sigma_max[b] = 2.0 * p.bond.tensile_strength;
+    bs.sigma_max[3000] = std::nan("");               // a NaN load is not below the strength
     bs.tau_max[4000] = 5.0 * p.bond.shear_strength;  // shear dominates: mode 1
     bs.intact[2500] = 0;
     bs.sigma_max[2500] = 2.0 * p.bond.tensile_strength;
@@ -229,7 +230,9 @@ TEST(Solver, BreaksAreRecordedInBondOrderOnAnyThreadCount) {
     ASSERT_EQ(breaks.size(), over.size()) << threads;
     for (std::size_t k = 0; k < over.size(); ++k) {
       EXPECT_EQ(breaks[k].bond, over[k]) << threads;
-      EXPECT_EQ(breaks[k].mode, over[k] == 4000 ? 1 : 0) << over[k];
+      if (over[k] != 3000) {
+        EXPECT_EQ(breaks[k].mode, over[k] == 4000 ? 1 : 0) << over[k];
+      }
       EXPECT_FALSE(bs.intact[over[k]]);
     }
   }
