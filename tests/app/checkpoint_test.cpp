@@ -369,6 +369,15 @@ TEST(CheckpointCli, ResumeArgumentErrors) {
       2);
   EXPECT_NE(slurp(dir / "b.log").find("--resume"), std::string::npos) << slurp(dir / "b.log");
   EXPECT_EQ(waitExit(spawn({"run"}, dir / "c.log")), 2);
+
+  // A checkpoint without the results.h5 it continues: an input error naming that file.
+  runCase(loadCase(case_file, {}), dir / "run", 1, 20);
+  fs::create_directories(dir / "lone");
+  fs::copy_file(dir / "run" / "checkpoint.h5", dir / "lone" / "checkpoint.h5");
+  EXPECT_EQ(waitExit(spawn({"run", "--resume", (dir / "lone").string()}, dir / "d.log")), 2);
+  EXPECT_NE(slurp(dir / "d.log").find((dir / "lone" / "results.h5").string() + " is missing"),
+            std::string::npos)
+      << slurp(dir / "d.log");
 }
 
 }  // namespace
