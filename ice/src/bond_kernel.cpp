@@ -77,11 +77,6 @@ inline Relative relativeMotion(V3 vi, V3 vj, V3 wi, V3 wj, D li, D lj, V3 n) {
 }
 
 /// Lane l of a 3-vector of lanes.
-inline void set(V3& to, int l, const Vec3& v) {
-  to.x[l] = v.x();
-  to.y[l] = v.y();
-  to.z[l] = v.z();
-}
 inline Vec3 get(const V3& from, int l) {
   return {from.x[l], from.y[l], from.z[l]};
 }
@@ -96,34 +91,37 @@ inline Vec3 get(const V3& from, int l) {
 __attribute__((target_clones("avx2", "default")))
 #endif
 void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
-  // Gather (lanes past `count` repeat bond ids[0]: computed, never stored).
-  V3 xi, xj, vi, vj, wi, wj, vdi, vdj, wdi, wdj, n_old, fs, ms;
-  D ri, rj, twist, kn, rest, cn, cb, rbar;
+  // Gather (lanes past `count` repeat bond ids[0]: computed, never stored). Each lane
+  // vector is built from its four scalars in registers, not lane by lane through memory
+  // (a wide load of narrow stores still in flight stalls on store forwarding).
+  static_assert(W == 4, "the gather below spells out four lanes");
+  std::uint32_t b[W], i[W], j[W];
   for (int l = 0; l < W; ++l) {
-    const std::uint32_t b = ids[l < count ? l : 0];
-    const BondHot& h = a.hot[b];
-    const std::uint32_t i = h.i, j = h.j;
-    const auto both = [&](V3& at_i, V3& at_j, const Vec3* field) {
-      set(at_i, l, field[i]);
-      set(at_j, l, field[j]);
-    };
-    both(xi, xj, a.position);
-    both(vi, vj, a.velocity);
-    both(wi, wj, a.angular_velocity);
-    both(vdi, vdj, a.damp_velocity);
-    both(wdi, wdj, a.damp_angular_velocity);
-    set(n_old, l, a.normal[b]);
-    set(fs, l, a.shear_force[b]);
-    set(ms, l, a.bend_moment[b]);
-    ri[l] = a.radius[i];
-    rj[l] = a.radius[j];
-    twist[l] = a.twist_moment[b];
-    kn[l] = h.normal_stiffness;
-    rest[l] = h.rest_length;
-    cn[l] = h.normal_damping;
-    cb[l] = h.bend_damping;
-    rbar[l] = h.radius;
+    b[l] = ids[l < count ? l : 0];
+    i[l] = a.hot[b[l]].i;
+    j[l] = a.hot[b[l]].j;
   }
+  const auto lanes = [](auto&& f) -> D { return D{f(0), f(1), f(2), f(3)}; };
+  const auto v3 = [&](const Vec3* field, const std::uint32_t* at) -> V3 {
+    return {lanes([&](int l) { return field[at[l]].x(); }),
+            lanes([&](int l) { return field[at[l]].y(); }),
+            lanes([&](int l) { return field[at[l]].z(); })};
+  };
+  const V3 xi = v3(a.position, i), xj = v3(a.position, j);
+  const V3 vi = v3(a.velocity, i), vj = v3(a.velocity, j);
+  const V3 wi = v3(a.angular_velocity, i), wj = v3(a.angular_velocity, j);
+  const V3 vdi = v3(a.damp_velocity, i), vdj = v3(a.damp_velocity, j);
+  const V3 wdi = v3(a.damp_angular_velocity, i), wdj = v3(a.damp_angular_velocity, j);
+  const V3 n_old = v3(a.normal, b);
+  V3 fs = v3(a.shear_force, b), ms = v3(a.bend_moment, b);
+  const D ri = lanes([&](int l) { return a.radius[i[l]]; });
+  const D rj = lanes([&](int l) { return a.radius[j[l]]; });
+  const D twist = lanes([&](int l) { return a.twist_moment[b[l]]; });
+  const D kn = lanes([&](int l) { return a.hot[b[l]].normal_stiffness; });
+  const D rest = lanes([&](int l) { return a.hot[b[l]].rest_length; });
+  const D cn = lanes([&](int l) { return a.hot[b[l]].normal_damping; });
+  const D cb = lanes([&](int l) { return a.hot[b[l]].bend_damping; });
+  const D rbar = lanes([&](int l) { return a.hot[b[l]].radius; });
   const double dt = a.dt;
   constexpr double kInvPi = 1.0 / law::kPi;
 
