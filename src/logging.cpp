@@ -29,6 +29,24 @@ void formatDuration(double seconds, char (&out)[32]) {
   std::snprintf(out, sizeof out, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
 }
 
+double RecentRate::update(long steps, double wall) {
+  if (!started_) {
+    started_ = true;
+    first_steps_ = mark_steps_ = steps;
+    first_wall_ = mark_wall_ = wall;
+    return rate_;
+  }
+  if (wall - mark_wall_ >= window_) {
+    rate_ = static_cast<double>(steps - mark_steps_) / (wall - mark_wall_);
+    mark_steps_ = steps;
+    mark_wall_ = wall;
+    full_ = true;
+  } else if (!full_ && wall > first_wall_) {
+    rate_ = static_cast<double>(steps - first_steps_) / (wall - first_wall_);
+  }
+  return rate_;
+}
+
 Progress::Progress() : Progress(Options{}) {}
 
 Progress::Progress(Options options)

@@ -11,6 +11,25 @@ namespace icedem::app {
 /// only; --verbose: debug (verbose wins over quiet). Safe to call more than once.
 void setupLogging(bool quiet, bool verbose);
 
+/// Steps per second over the most recent window of at least `window` seconds of wall time:
+/// the progress line's rate, which follows a run that slows down (more broken ice) or a
+/// machine that gets busier, where the average since the start would lag by hours. Until
+/// the first window is full it is the average since the first sample.
+class RecentRate {
+ public:
+  explicit RecentRate(double window = 10.0) : window_(window) {}
+  /// `steps` done and `wall` s elapsed (both since any fixed origin, non-decreasing);
+  /// returns the current rate in steps/s (0 before the wall clock has advanced).
+  double update(long steps, double wall);
+
+ private:
+  double window_;
+  bool started_ = false;
+  long first_steps_ = 0, mark_steps_ = 0;
+  double first_wall_ = 0.0, mark_wall_ = 0.0, rate_ = 0.0;
+  bool full_ = false;
+};
+
 /// Progress of a run on stderr.
 ///   TTY:      one line rewritten in place (\r), at most every `tty_interval` seconds:
 ///             "t 12.3 s | travel 12.6 m (31.5%) | 8412 steps/s | ETA 0:04:10 | R 1153.0 kN"

@@ -532,7 +532,8 @@ RunOutcome Simulation::run() {
   };
 
   if (!s.resumed) s.writeSnapshot();
-  const long first_step = s.steps;
+  RecentRate rate;  // the progress line's steps/s: the last 10 s of wall time
+  rate.update(s.steps, 0.0);
   bool stopped = false;
   while (s.steps < total_steps) {
     if ((s.options.stop && s.options.stop->load(std::memory_order_relaxed)) ||
@@ -573,7 +574,7 @@ RunOutcome Simulation::run() {
     }
     if (s.steps % 200 == 0) {
       progress.update(s.time, s.travel(), static_cast<double>(s.steps) / total_steps,
-                      (s.steps - first_step) / std::max(wall, 1e-9), -s.last_load.force.x());
+                      rate.update(s.steps, wall), -s.last_load.force.x());
     }
   }
   s.checkOrThrow();

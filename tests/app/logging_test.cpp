@@ -70,6 +70,18 @@ TEST(Progress, EtaOfAResumedRunCountsOnlyThisProcesssProgress) {
   EXPECT_LE(eta, k * e_max + 1.0) << s;
 }
 
+// A run that slows from 100 to 20 steps/s: the progress line shows 20 once a window of
+// 10 s has passed at the new rate; the average since the start would still say 60.
+TEST(Progress, RecentRateFollowsTheLastWindowNotTheAverageSinceTheStart) {
+  RecentRate r(10.0);
+  EXPECT_EQ(r.update(1000, 0.0), 0.0);           // a resumed run: steps start at 1000
+  EXPECT_DOUBLE_EQ(r.update(1500, 5.0), 100.0);  // first window not full: the average
+  EXPECT_DOUBLE_EQ(r.update(2000, 10.0), 100.0);
+  EXPECT_DOUBLE_EQ(r.update(2100, 15.0), 100.0);  // held until the next window is full
+  EXPECT_DOUBLE_EQ(r.update(2200, 20.0), 20.0);
+  EXPECT_DOUBLE_EQ(r.update(2200, 20.0), 20.0);  // no time passed: no division by zero
+}
+
 TEST(Progress, PlainModeRateLimited) {
   std::FILE* f = std::tmpfile();
   {
