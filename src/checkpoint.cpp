@@ -236,6 +236,16 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
   syncPath(dir);
 }
 
+void requireResultsBeside(const fs::path& dir, const std::string& command) {
+  const fs::path results = dir / "results.h5";
+  if (!fs::is_regular_file(results)) {
+    throw InputError(fmt::format(
+        "{}: {} is missing; the checkpoint continues the results it was written with, so "
+        "keep checkpoint.h5 and results.h5 together and give the whole run directory",
+        command, results.string()));
+  }
+}
+
 Checkpoint readCheckpoint(const fs::path& dir) {
   const fs::path file = checkpointPath(dir);
   if (!fs::exists(file)) {

@@ -1,7 +1,6 @@
 // `icedem run CASE.toml [-o DIR] [--set KEY=VALUE]... [--threads N]` and
 // `icedem run --resume DIR [--threads N]` (DESIGN §6). SIGINT and SIGTERM (a scheduler's
 // pre-emption) stop the run after the current step with DIR/checkpoint.h5 written.
-#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -53,13 +52,7 @@ void registerRunCommand(CLI::App& app, GlobalOptions& globals) {
             "CASE, --set or --output with it");
       }
       auto checkpoint = std::make_shared<Checkpoint>(readCheckpoint(args->resume_dir));
-      const auto results = std::filesystem::path(args->resume_dir) / "results.h5";
-      if (!std::filesystem::is_regular_file(results)) {
-        throw InputError(fmt::format(
-            "cannot resume from {}: {} is missing; the run continues the results its checkpoint "
-            "was written with, so keep checkpoint.h5 and results.h5 together",
-            args->resume_dir, results.string()));
-      }
+      requireResultsBeside(args->resume_dir, "cannot resume from " + args->resume_dir);
       const std::filesystem::path origin =
           std::filesystem::path(args->resume_dir) / (checkpoint->case_name + ".toml");
       config = loadCaseFromString(checkpoint->case_toml, origin, {});
