@@ -236,7 +236,7 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
   syncPath(dir);
 }
 
-void requireResultsBeside(const fs::path& dir, const std::string& command) {
+fs::path requireResultsBeside(const fs::path& dir, const std::string& command) {
   const fs::path results = dir / "results.h5";
   if (!fs::is_regular_file(results)) {
     throw InputError(fmt::format(
@@ -244,6 +244,7 @@ void requireResultsBeside(const fs::path& dir, const std::string& command) {
         "keep checkpoint.h5 and results.h5 together and give the whole run directory",
         command, results.string()));
   }
+  return results;
 }
 
 Checkpoint readCheckpoint(const fs::path& dir) {

@@ -98,9 +98,10 @@ void writeCheckpoint(const std::filesystem::path& dir, const Checkpoint& c);
 /// or inconsistent.
 Checkpoint readCheckpoint(const std::filesystem::path& dir);
 
-/// Throws InputError naming dir/results.h5 when it is missing: a checkpoint continues the
-/// results it was written with, so `run --resume` and `bench --from` need both files.
+/// dir/results.h5; throws InputError naming it when it is missing: a checkpoint continues
+/// the results it was written with, so `run --resume` and `bench --from` need both files.
 /// `command` starts the message (e.g. "cannot resume from DIR").
-void requireResultsBeside(const std::filesystem::path& dir, const std::string& command);
+std::filesystem::path requireResultsBeside(const std::filesystem::path& dir,
+                                           const std::string& command);
 
 }  // namespace icedem::app

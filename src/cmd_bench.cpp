@@ -75,9 +75,8 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       auto checkpoint = std::make_shared<Checkpoint>(readCheckpoint(args->from_dir));
       config = loadCaseFromString(checkpoint->case_toml,
                                   std::filesystem::path(args->from_dir) / "case.toml", {});
-      requireResultsBeside(args->from_dir, "bench --from " + args->from_dir);
       // Resume into a scratch copy so that DIR's results stay untouched.
-      const auto results = std::filesystem::path(args->from_dir) / "results.h5";
+      const auto results = requireResultsBeside(args->from_dir, "bench --from " + args->from_dir);
       std::filesystem::create_directories(dir);
       std::filesystem::copy_file(results, dir / "results.h5");
       options.resume = std::move(checkpoint);

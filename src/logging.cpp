@@ -32,17 +32,19 @@ void formatDuration(double seconds, char (&out)[32]) {
 double RecentRate::update(long steps, double wall) {
   if (!started_) {
     started_ = true;
-    first_steps_ = mark_steps_ = steps;
-    first_wall_ = mark_wall_ = wall;
+    mark_steps_ = steps;
+    mark_wall_ = wall;
     return rate_;
   }
-  if (wall - mark_wall_ >= window_) {
-    rate_ = static_cast<double>(steps - mark_steps_) / (wall - mark_wall_);
+  // Until the first window is full, the mark stays at the first sample (the average).
+  const double span = wall - mark_wall_;
+  if (span >= window_ || (!full_ && span > 0.0)) {
+    rate_ = static_cast<double>(steps - mark_steps_) / span;
+  }
+  if (span >= window_) {
     mark_steps_ = steps;
     mark_wall_ = wall;
     full_ = true;
-  } else if (!full_ && wall > first_wall_) {
-    rate_ = static_cast<double>(steps - first_steps_) / (wall - first_wall_);
   }
   return rate_;
 }

@@ -24,10 +24,9 @@ class RecentRate {
 
  private:
   double window_;
-  bool started_ = false;
-  long first_steps_ = 0, mark_steps_ = 0;
-  double first_wall_ = 0.0, mark_wall_ = 0.0, rate_ = 0.0;
-  bool full_ = false;
+  bool started_ = false, full_ = false;
+  long mark_steps_ = 0;
+  double mark_wall_ = 0.0, rate_ = 0.0;
 };
 
 /// Progress of a run on stderr.
