@@ -11,7 +11,8 @@ Reads RUN_DIR/results.h5 and RUN_DIR/summary.json and writes into RUN_DIR/plots/
   ice_top.png     the ice seen from above / below / port side at the last snapshot (or
   ice_bottom.png  the one nearest --time), coloured by floe (the parent sheet in one pale
   ice_side.png    colour, broken floes in distinct colours) or by speed (paper Fig. 4)
-  floe_sizes.png  histogram of broken-floe plan-view areas, 4 log bins per decade
+  floe_sizes.png  histogram of broken-floe plan-view areas, 4 log bins per decade, and
+                  the share of the broken area in each bin
   fracture.png    cumulative broken bonds (tensile, shear, all) vs ship travel
 and prints the paths written. Needs numpy, h5py, matplotlib (Debian python3-* packages).
 
@@ -304,11 +305,15 @@ def plot_loads(path, h5, summary):
             mean = st.get("mean_force")
             mx = st.get("max_force")
             sign = -1.0 if k == 0 else 1.0
+            # A run stopped inside the window has its statistics over the samples so far:
+            # draw the mean only over them and say so.
+            reached = min(b, float(d[-1]))
+            so_far = f" so far (to {reached:.0f} m)" if reached < b else ""
             if mean is not None:
                 mval = (st.get("mean_resistance") / 1e3 if k == 0 and st.get("mean_resistance")
                         is not None else sign * mean[k] / 1e3)
-                ax.hlines(mval, a, b, colors="tab:red", linestyles="--",
-                          label=f"steady mean {mval:.0f} kN")
+                ax.hlines(mval, a, reached, colors="tab:red", linestyles="--",
+                          label=f"steady mean{so_far} {mval:.0f} kN")
             if mx is not None:
                 in_w = (d >= a) & (d <= b)
                 if k == 0 and st.get("max_resistance") is not None:
@@ -321,7 +326,7 @@ def plot_loads(path, h5, summary):
                     j = cand[np.argmin(np.abs(y[cand] - xval))] if len(cand) else None
                 if j is not None:
                     ax.plot(d[j], xval, "o", color="tab:red", ms=5,
-                            label=f"steady max {xval:.0f} kN")
+                            label=f"steady max{so_far} {xval:.0f} kN")
         if k == 0:
             emp = summary.get("empirical") or {}
             for key, colour in (("lindqvist", "tab:green"), ("riska", "tab:purple")):
@@ -365,8 +370,20 @@ def plot_floe_sizes(path, snap, case, attached, t):
             if c:
                 ax.text(x0 * math.sqrt(1 + w / x0), c, str(c), ha="center", va="bottom",
                         fontsize=8)
+        # Where the broken ice's area is: the share of Σ a per bin (right axis), and the
+        # area-weighted mean Σ a² / Σ a (summary.json floes.area_weighted_mean_area).
+        share = np.histogram(broken, bins=edges, weights=broken)[0] / broken.sum() * 100.0
+        ax2 = ax.twinx()
+        ax2.step(np.append(edges[:-1], edges[-1]), np.append(share, share[-1]), where="post",
+                 color="tab:red", lw=1.5, label="share of broken area")
+        ax2.set_ylim(0.0, max(share.max() * 1.15, 1.0))
+        ax2.set_ylabel("share of the broken area (%)", color="tab:red")
+        ax2.tick_params(axis="y", colors="tab:red")
+        ax2.legend(loc="upper left", fontsize=8)
+        weighted = float((broken**2).sum() / broken.sum())
         ax.set_title(f"Broken floes at t = {t:.1f} s: {len(broken)} floes, mean "
-                     f"{broken.mean():.2f} m², max {broken.max():.1f} m²")
+                     f"{broken.mean():.2f} m², area-weighted mean {weighted:.1f} m², "
+                     f"max {broken.max():.1f} m²", fontsize=10)
     else:
         ax.text(0.5, 0.5, "no broken floes", ha="center", va="center", transform=ax.transAxes)
         ax.set_title(f"Broken floes at t = {t:.1f} s")

@@ -11,10 +11,13 @@ nlohmann::json floeSummaryJson(const ice::FloeStats& floes, std::span<const std:
   nlohmann::json hist;
   hist["edges"] = broken.histogram.edges;
   hist["counts"] = broken.histogram.counts;
+  hist["areas"] = broken.histogram.areas;
   return {{"count", broken.count},
           {"particles", broken.particles},
           {"mean_area", broken.mean_area},
           {"max_area", broken.max_area},
+          {"total_area", broken.total_area},
+          {"area_weighted_mean_area", broken.area_weighted_mean_area},
           {"sizes_histogram", hist}};
 }
 

@@ -153,9 +153,12 @@ FloeHistogram floeSizeHistogram(const FloeStats& floes, std::span<const std::uin
     h.edges[e] = std::pow(10.0, static_cast<double>(k_lo + static_cast<long>(e)) / n);
   }
   h.counts.assign(h.edges.size() - 1, 0u);
+  h.areas.assign(h.edges.size() - 1, 0.0);
   for (std::size_t f = 0; f < floes.area.size(); ++f) {
     if ((!exclude.empty() && exclude[f] != 0) || !(floes.area[f] > 0.0)) continue;
-    ++h.counts[static_cast<std::size_t>(binIndex(floes.area[f], n) - k_lo)];
+    const auto bin = static_cast<std::size_t>(binIndex(floes.area[f], n) - k_lo);
+    ++h.counts[bin];
+    h.areas[bin] += floes.area[f];
   }
   return h;
 }
@@ -165,15 +168,17 @@ BrokenFloeSummary summarizeBrokenFloes(const FloeStats& floes,
                                        int bins_per_decade) {
   const std::vector<std::uint8_t> attached = attachedFloes(floes, particle_flags);
   BrokenFloeSummary s;
-  double area_sum = 0.0;
+  double area_squared_sum = 0.0;
   for (std::uint32_t f = 0; f < floes.floeCount(); ++f) {
     if (attached[f] != 0) continue;
     ++s.count;
     s.particles += floes.particles[f];
-    area_sum += floes.area[f];
+    s.total_area += floes.area[f];
+    area_squared_sum += floes.area[f] * floes.area[f];
     s.max_area = std::max(s.max_area, floes.area[f]);
   }
-  if (s.count > 0) s.mean_area = area_sum / s.count;
+  if (s.count > 0) s.mean_area = s.total_area / s.count;
+  if (s.total_area > 0.0) s.area_weighted_mean_area = area_squared_sum / s.total_area;
   s.histogram = floeSizeHistogram(floes, attached, bins_per_decade);
   return s;
 }

@@ -71,8 +71,26 @@ TEST(Run, OutputContract) {
     EXPECT_TRUE(s["steady"].contains(k)) << k;
   }
   for (const char* k : {"broken_bonds", "tensile", "shear"}) EXPECT_TRUE(s["fracture"].contains(k));
-  for (const char* k : {"count", "sizes_histogram", "mean_area", "max_area"}) {
+  for (const char* k : {"count", "sizes_histogram", "mean_area", "max_area", "total_area",
+                        "area_weighted_mean_area"}) {
     EXPECT_TRUE(s["floes"].contains(k)) << k;
+  }
+  for (const char* k : {"edges", "counts", "areas"}) {
+    EXPECT_TRUE(s["floes"]["sizes_histogram"].contains(k)) << k;
+  }
+  {
+    // The histogram accounts for every broken floe and all of their area.
+    const auto& h = s["floes"]["sizes_histogram"];
+    std::uint64_t floes = 0;
+    double area = 0.0;
+    for (const auto& c : h["counts"]) floes += c.get<std::uint64_t>();
+    for (const auto& a : h["areas"]) area += a.get<double>();
+    EXPECT_EQ(h["counts"].size(), h["areas"].size());
+    EXPECT_EQ(floes, s["floes"]["count"].get<std::uint64_t>());
+    EXPECT_NEAR(area, s["floes"]["total_area"].get<double>(),
+                1e-9 * s["floes"]["total_area"].get<double>());
+    EXPECT_GE(s["floes"]["area_weighted_mean_area"].get<double>(),
+              s["floes"]["mean_area"].get<double>());
   }
   for (const char* k : {"lindqvist", "riska", "flexural_strength", "young_modulus"}) {
     EXPECT_TRUE(s["empirical"].contains(k)) << k;

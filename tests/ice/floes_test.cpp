@@ -187,9 +187,15 @@ TEST(Floes, ParentSheetIsTheFloeHoldingBoundaryParticles) {
   EXPECT_EQ(s.particles, 5u);
   EXPECT_DOUBLE_EQ(s.mean_area, 5.0);
   EXPECT_DOUBLE_EQ(s.max_area, 6.0);
+  EXPECT_DOUBLE_EQ(s.total_area, 10.0);
+  // Σ a² / Σ a = (4² + 6²) / 10 = 5.2 m², by hand.
+  EXPECT_DOUBLE_EQ(s.area_weighted_mean_area, 5.2);
   std::uint32_t total = 0;
+  double total_area = 0.0;
   for (auto c : s.histogram.counts) total += c;
+  for (double a : s.histogram.areas) total_area += a;
   EXPECT_EQ(total, 2u);
+  EXPECT_DOUBLE_EQ(total_area, 10.0);
 }
 
 TEST(Floes, DiscCutFromTheGeneratedSheetIsTheOnlyBrokenFloe) {
@@ -232,6 +238,7 @@ TEST(Floes, DiscCutFromTheGeneratedSheetIsTheOnlyBrokenFloe) {
   EXPECT_EQ(s.count, 1u);
   EXPECT_EQ(s.particles, n_in);
   EXPECT_NEAR(s.max_area, area_in, 1e-9 * area_in);
+  EXPECT_NEAR(s.area_weighted_mean_area, area_in, 1e-9 * area_in);  // one floe: its own area
   EXPECT_NEAR(s.mean_area, std::numbers::pi * radius * radius,
               0.1 * std::numbers::pi * radius * radius);
 }
@@ -251,11 +258,14 @@ TEST(Floes, HistogramBinsAreDecadeAlignedAndHalfOpen) {
   // [1,3.16): 1, 2   [3.16,10): 3.2   [10,31.6): 10   [31.6,100): 99   [100,316): 100
   // (the zero-area floe is not counted).
   EXPECT_EQ(h.counts, (std::vector<std::uint32_t>{2, 1, 1, 1, 1}));
+  EXPECT_EQ(h.areas, (std::vector<double>{3.0, 3.2, 10.0, 99.0, 100.0}));
 
   const std::vector<std::uint8_t> exclude = {0, 0, 0, 0, 1, 1, 0};
   const FloeHistogram h2 = floeSizeHistogram(f, exclude, 2);
   EXPECT_EQ(h2.counts, (std::vector<std::uint32_t>{2, 1, 1}));
+  EXPECT_EQ(h2.areas, (std::vector<double>{3.0, 3.2, 10.0}));
   EXPECT_TRUE(floeSizeHistogram(f, std::vector<std::uint8_t>(7, 1), 2).counts.empty());
+  EXPECT_TRUE(floeSizeHistogram(f, std::vector<std::uint8_t>(7, 1), 2).areas.empty());
   EXPECT_THROW(floeSizeHistogram(f, {}, 0), std::invalid_argument);
 }
 

@@ -56,10 +56,11 @@ std::vector<std::uint8_t> attachedFloes(const FloeStats& floes,
 /// that runs are comparable: edges are 10^(k/bins_per_decade) m² for consecutive
 /// integers k, from the largest edge ≤ the smallest counted area to the smallest edge >
 /// the largest counted area. Bin j counts areas in [edges[j], edges[j+1]).
-/// counts.size() == edges.size() - 1; both empty when no floe is counted.
+/// counts.size() == areas.size() == edges.size() - 1; all empty when no floe is counted.
 struct FloeHistogram {
   std::vector<double> edges;          ///< [K+1] m², increasing
   std::vector<std::uint32_t> counts;  ///< [K] floes per bin
+  std::vector<double> areas;          ///< [K] m², summed plan-view area of the floes per bin
 };
 
 /// Histogram over the floes with exclude[f] == 0 (exclude: [F] or empty = count all)
@@ -69,9 +70,14 @@ FloeHistogram floeSizeHistogram(const FloeStats& floes, std::span<const std::uin
 
 /// The `summary.json` `floes` object: statistics of the broken floes only.
 struct BrokenFloeSummary {
-  std::uint32_t count = 0;      ///< number of broken floes (attached floes excluded)
-  double mean_area = 0.0;       ///< m², mean plan-view area of the broken floes (0 if none)
-  double max_area = 0.0;        ///< m², largest broken floe (0 if none)
+  std::uint32_t count = 0;  ///< number of broken floes (attached floes excluded)
+  double mean_area = 0.0;   ///< m², mean plan-view area of the broken floes (0 if none)
+  double max_area = 0.0;    ///< m², largest broken floe (0 if none)
+  double total_area = 0.0;  ///< m², Σ a_f over the broken floes
+  /// m², Σ a_f² / Σ a_f: the mean area of the floe that a randomly chosen point of broken
+  /// ice belongs to (0 if none). Unlike mean_area it is not dominated by the many one- and
+  /// few-sphere fragments, so it tells where the broken ice's area is.
+  double area_weighted_mean_area = 0.0;
   std::uint32_t particles = 0;  ///< spheres in broken floes
   FloeHistogram histogram;      ///< floeSizeHistogram of the broken floes
 };
