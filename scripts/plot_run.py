@@ -189,9 +189,16 @@ def attached_floes(snap, case):
 
 
 def floe_areas(snap, case):
-    """[F] m^2: sum of member cell areas, sqrt(3)/2 d^2 / layers per sphere (DESIGN §2)."""
-    layers = max(1, int(case_get(case, "ice.layers", 1) or 1))
-    cell = math.sqrt(3.0) / 2.0 * (2.0 * snap["radius"]) ** 2 / layers
+    """[F] m^2: sum of member cell areas. As the generator (ice/src/scenes.cpp) and so
+    summary.json's floes: every sphere's cell is L B / N, the cells tile the sheet once.
+    Without the sheet's size in the case: sqrt(3)/2 d^2 / layers (the hexagonal cell)."""
+    length, width = case_get(case, "ice.length"), case_get(case, "ice.width")
+    n = len(snap["radius"])
+    if length and width and n:
+        cell = np.full(n, float(length) * float(width) / n)
+    else:
+        layers = max(1, int(case_get(case, "ice.layers", 1) or 1))
+        cell = math.sqrt(3.0) / 2.0 * (2.0 * snap["radius"]) ** 2 / layers
     return np.bincount(snap["floe"].astype(np.int64), weights=cell)
 
 

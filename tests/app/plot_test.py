@@ -192,8 +192,9 @@ def main():
                 print(f"FAIL: attached floes {np.nonzero(attached)[0]}")
                 ok = False
             areas = mod.floe_areas(snap, case)
-            cell = math.sqrt(3) / 2 * 0.36
-            if abs(areas.sum() - len(lab) * cell) > 1e-9 * areas.sum():
+            # As the generator and summary.json: the cells tile the L x B sheet once.
+            sheet = (50 * 0.6 + 0.3) * (20 * 0.6 * math.sqrt(3) / 2)
+            if abs(areas.sum() - sheet) > 1e-9 * sheet:
                 print("FAIL: floe areas do not add up to the sheet area")
                 ok = False
     print("plot_run.py test:", "OK" if ok else "FAILED")
