@@ -7,7 +7,11 @@
 Reads RUN_DIR/results.h5 and RUN_DIR/summary.json and writes into RUN_DIR/plots/:
   loads.png       resistance R = -F_x, F_y, F_z (kN) vs ship travel; steady window
                   shaded, its mean (dashed) and max (dot) marked (paper Fig. 5); the
-                  Lindqvist / Riska estimates from summary.json on the resistance panel
+                  Lindqvist / Riska estimates from summary.json on the resistance panel.
+                  The stretch where the stem is at the held far edge (the default
+                  ship.travel ends with the stem at x = L, DESIGN §4, §6) is shaded grey
+                  and left out of the y range, its peak written on the panel: there the
+                  hull presses ice against the rigid boundary, not level ice
   ice_top.png     the ice seen from above / below / port side at the last snapshot (or
   ice_bottom.png  the one nearest --time), coloured by floe (the parent sheet in one pale
   ice_side.png    colour, broken floes in distinct colours) or by speed (paper Fig. 4)
@@ -294,10 +298,45 @@ def plot_ice_view(path, view, snap, colours, cbar, title, xlim, summary, stem_x,
     plt.close(fig)
 
 
-def plot_loads(path, h5, summary):
+def far_edge_travel(case):
+    """Ship travel (m) from which the waterline stem is within two boundary widths of a
+    held far edge x = L (the boundary row and the free row in front of it, which the stem
+    squeezes against the rigid wall), or None if the far edge is free or L unknown.
+    The stem starts at x = -ship.start_gap (DESIGN §1)."""
+    edges = case_get(case, "boundary.edges", ["port", "starboard", "far"])
+    edges = [str(e).lower() for e in edges] if isinstance(edges, list) else []
+    length = case_get(case, "ice.length")
+    if "far" not in edges or not isinstance(length, (int, float)):
+        return None
+    w = case_get(case, "boundary.width")
+    if not isinstance(w, (int, float)) or w <= 0:
+        # Default width: one particle diameter, d = H / layers (DESIGN §2, §4).
+        h = case_get(case, "ice.thickness", 0.6)
+        n = case_get(case, "ice.layers", 1)
+        w = float(h) / max(int(n), 1) if isinstance(h, (int, float)) else 0.6
+    gap = float(case_get(case, "ship.start_gap", 1.0))
+    return gap + float(length) - 2.0 * float(w)
+
+
+def load_ylim(d, y, cut, extra=()):
+    """(lo, hi) for one load panel: the samples before travel `cut` (all if None) and the
+    values in `extra`, with 0 included and 8 % margin."""
+    keep = y if cut is None else y[d < cut]
+    vals = np.concatenate([np.asarray(keep, dtype=float), np.asarray(extra, dtype=float),
+                           [0.0]])
+    lo, hi = float(vals.min()), float(vals.max())
+    pad = 0.08 * (hi - lo) if hi > lo else 1.0
+    return lo - pad, hi + pad
+
+
+def plot_loads(path, h5, summary, case=None):
     if "loads" not in h5 or "force" not in h5["loads"] or len(h5["loads/force"]) == 0:
         return False
+    case = case or {}
+    cut = far_edge_travel(case)
     d = h5["loads/distance"][:]
+    if cut is not None and not (d >= cut).any():
+        cut = None
     f = h5["loads/force"][:] / 1e3  # kN
     series = [(-f[:, 0], "resistance $R=-F_x$ (kN)"), (f[:, 1], "$F_y$ (kN)"),
               (f[:, 2], "$F_z$ (kN)")]
@@ -334,6 +373,7 @@ def plot_loads(path, h5, summary):
                 if j is not None:
                     ax.plot(d[j], xval, "o", color="tab:red", ms=5,
                             label=f"steady max{so_far} {xval:.0f} kN")
+        extra = []
         if k == 0:
             emp = summary.get("empirical") or {}
             for key, colour in (("lindqvist", "tab:green"), ("riska", "tab:purple")):
@@ -343,6 +383,20 @@ def plot_loads(path, h5, summary):
                 if isinstance(val, (int, float)):
                     ax.axhline(val / 1e3, color=colour, lw=1.0, ls="-.",
                                label=f"{key.capitalize()} {val / 1e3:.0f} kN")
+                    extra.append(val / 1e3)
+        if cut is not None:
+            ax.axvspan(cut, float(d[-1]), color="0.5", alpha=0.25,
+                       label="stem at the held far edge")
+            lo, hi = load_ylim(d, y, cut, extra)
+            ax.set_ylim(lo, hi)
+            tail = np.nonzero(d >= cut)[0]
+            j = tail[np.argmax(np.abs(y[tail]))]
+            if y[j] > hi or y[j] < lo:
+                ax.annotate(f"off scale: {y[j]:.0f} kN at {d[j]:.1f} m",
+                            xy=(1.0, 1.0 if y[j] > hi else 0.0), xycoords="axes fraction",
+                            xytext=(-4, -4 if y[j] > hi else 4), textcoords="offset points",
+                            ha="right", va="top" if y[j] > hi else "bottom", fontsize=8,
+                            color="0.25")
         ax.set_ylabel(label)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="upper left", fontsize=8, ncol=2)
@@ -454,7 +508,7 @@ def main(argv=None):
     with h5py.File(h5_path, "r") as h5:
         case = case_from_h5(h5)
         path = os.path.join(out, "loads.png")
-        if plot_loads(path, h5, summary):
+        if plot_loads(path, h5, summary, case):
             written.append(path)
         else:
             print("note: no /loads rows; loads.png not written", file=sys.stderr)

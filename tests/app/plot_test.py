@@ -157,6 +157,37 @@ def check_pngs(out_dir):
     return ok
 
 
+def check_far_edge(mod):
+    """The loads panel's far-edge stretch: stem (from x = -start_gap) within two boundary
+    widths of x = L, by hand; none when the far edge is free; y range without its spike."""
+    ok = True
+    base = {"ice": {"length": 30.0, "thickness": 0.6}, "ship": {"start_gap": 1.0}}
+    cases = [
+        (base, 1.0 + 30.0 - 2 * 0.6),  # default width: one diameter = H
+        ({**base, "boundary": {"width": 0.5}}, 1.0 + 30.0 - 2 * 0.5),
+        ({"ice": {"length": 30.0, "thickness": 0.6, "layers": 2}, "ship": {"start_gap": 2.0}},
+         2.0 + 30.0 - 2 * 0.3),
+        ({**base, "boundary": {"edges": ["port", "starboard"]}}, None),
+    ]
+    for case, want in cases:
+        got = mod.far_edge_travel(case)
+        if (want is None) != (got is None) or (want is not None and abs(got - want) > 1e-12):
+            print(f"FAIL: far_edge_travel({case}) = {got}, expected {want}")
+            ok = False
+    d = np.linspace(0.0, 31.0, 311)
+    y = np.sin(d)  # |y| <= 1 before the cut, a spike of 50 after it
+    y[d >= 29.8] = 50.0
+    lo, hi = mod.load_ylim(d, y, 29.8)
+    if not (hi < 50.0 and hi >= y[d < 29.8].max() and lo <= y[d < 29.8].min()):
+        print(f"FAIL: load_ylim = ({lo}, {hi}) for |y| <= 1 and a spike of 50 past the cut")
+        ok = False
+    lo, hi = mod.load_ylim(d, y, None)
+    if hi < 50.0:
+        print(f"FAIL: load_ylim without a cut = ({lo}, {hi}) leaves out the spike of 50")
+        ok = False
+    return ok
+
+
 def main():
     script = sys.argv[1] if len(sys.argv) > 1 else os.path.join(
         os.path.dirname(__file__), "..", "..", "scripts", "plot_run.py")
@@ -197,6 +228,7 @@ def main():
             if abs(areas.sum() - sheet) > 1e-9 * sheet:
                 print("FAIL: floe areas do not add up to the sheet area")
                 ok = False
+        ok &= check_far_edge(mod)
     print("plot_run.py test:", "OK" if ok else "FAILED")
     return 0 if ok else 1
 
