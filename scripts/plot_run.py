@@ -161,6 +161,12 @@ def read_snapshot(h5, name):
 
 
 # ----------------------------------------------------------------------------- floes
+def held_edges(case):
+    """The case's held edges, lower case (DESIGN §4; default: both sides and the far end)."""
+    edges = case_get(case, "boundary.edges", ["port", "starboard", "far"])
+    return [str(e).lower() for e in edges] if isinstance(edges, list) else []
+
+
 def attached_floes(snap, case):
     """[F] bool: floes holding a particle on a held edge (ice/floes.hpp rule)."""
     pos, r, lab = snap["position"], snap["radius"], snap["floe"].astype(np.int64)
@@ -175,8 +181,7 @@ def attached_floes(snap, case):
     y_hi = width / 2 if width is not None else pos[:, 1].max()
     y_lo = -width / 2 if width is not None else pos[:, 1].min()
     x_hi = length if length is not None else pos[:, 0].max()
-    edges = case_get(case, "boundary.edges", ["port", "starboard", "far"])
-    edges = [str(e).lower() for e in edges] if isinstance(edges, list) else []
+    edges = held_edges(case)
     near = np.zeros(len(pos), dtype=bool)
     if "port" in edges:
         near |= pos[:, 1] >= y_hi - d
@@ -303,10 +308,8 @@ def far_edge_travel(case):
     held far edge x = L (the boundary row and the free row in front of it, which the stem
     squeezes against the rigid wall), or None if the far edge is free or L unknown.
     The stem starts at x = -ship.start_gap (DESIGN §1)."""
-    edges = case_get(case, "boundary.edges", ["port", "starboard", "far"])
-    edges = [str(e).lower() for e in edges] if isinstance(edges, list) else []
     length = case_get(case, "ice.length")
-    if "far" not in edges or not isinstance(length, (int, float)):
+    if "far" not in held_edges(case) or not isinstance(length, (int, float)):
         return None
     w = case_get(case, "boundary.width")
     if not isinstance(w, (int, float)) or w <= 0:
