@@ -8,7 +8,7 @@ file(GLOB ICEDEM_BENCH_PARTS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(part ${ICEDEM_BENCH_PARTS})
   include(${part})
 endforeach()
-# The coupling benchmark (issue 5) until it has its own bench/coupling.cmake.
+# The coupling benchmark until it has its own bench/coupling.cmake.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling_bench.cpp
    AND NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling.cmake AND TARGET icedem::coupling)
   add_executable(coupling_bench coupling_bench.cpp)

@@ -1,4 +1,4 @@
-// Hull-ice coupling cost (issue 5): one apply() per iteration for a layer of ice spheres
+// Hull-ice coupling cost: one apply() per iteration for a layer of ice spheres
 // (r = 0.3 m, hexagonal rows, centres at z = 0) around the bow of a closed wedge-bow box hull
 // of about 1500 triangles (160 m x 27 m, draught 9 m, bow 40 m), the hull advancing at
 // 1 m/s with the paper's time step. Spheres overlapping the hull by more than 3 cm are left

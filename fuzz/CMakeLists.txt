@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 9, point 5; docs/fuzzing.md). Built only with ICEDEM_BUILD_FUZZ=ON and
+# libFuzzer targets (docs/fuzzing.md). Built only with ICEDEM_BUILD_FUZZ=ON and
 # clang; the top-level CMakeLists.txt then compiles every target with
 # -fsanitize=fuzzer-no-link,address,undefined so the parsers' code is instrumented.
 # Run them with scripts/fuzz.sh.

@@ -75,7 +75,8 @@ for t in "${targets[@]}"; do
   log="$root/fuzz/logs/$t-$(date -u +%Y%m%dT%H%M%SZ).log"
   echo "fuzz.sh: $t for $seconds s (nice $nice_level); log $log"
   before=$(find "$crashes" -type f | wc -l)
-  # -timeout: an input taking longer is a hang (issue 9: every bad input is refused within 1 s).
+  # -timeout: an input taking longer is a hang (every bad input is refused within 1 s:
+  # README.md#bad-inputs).
   rc=0
   nice -n "$nice_level" "$build/fuzz/fuzz_$t" "$corpus" \
     -dict="$root/fuzz/dict/${t#mesh_}.dict" -artifact_prefix="$crashes/" \

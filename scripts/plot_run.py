@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Pictures of one icedem run (issue 6 item 7; layout of the inputs: DESIGN.md §7).
+"""Pictures of one icedem run (layout of the inputs: README.md#output-dir).
 
     /usr/bin/python3 scripts/plot_run.py RUN_DIR [--time T] [--color floe|speed]
                                          [--xlim X0 X1] [--out DIR]
@@ -9,7 +9,7 @@ Reads RUN_DIR/results.h5 and RUN_DIR/summary.json and writes into RUN_DIR/plots/
                   shaded, its mean (dashed) and max (dot) marked (paper Fig. 5); the
                   Lindqvist / Riska estimates from summary.json on the resistance panel.
                   The stretch where the stem is at the held far edge (the default
-                  ship.travel ends with the stem at x = L, DESIGN §4, §6) is shaded grey
+                  ship.travel ends with the stem at x = L, docs/model.md#ship-motion) is shaded grey
                   and left out of the y range, its peak written on the panel: there the
                   hull presses ice against the rigid boundary, not level ice
   ice_top.png     the ice seen from above / below / port side at the last snapshot (or
@@ -172,7 +172,8 @@ def read_snapshot(h5, name):
 
 # ----------------------------------------------------------------------------- floes
 def held_edges(case):
-    """The case's held edges, lower case (DESIGN §4; default: both sides and the far end)."""
+    """The case's held edges, lower case (docs/model.md#boundaries; default: both sides and the
+    far end)."""
     edges = case_get(case, "boundary.edges", ["port", "starboard", "far"])
     return [str(e).lower() for e in edges] if isinstance(edges, list) else []
 
@@ -184,7 +185,7 @@ def attached_floes(snap, case):
     attached = np.zeros(n_floes, dtype=bool)
     if n_floes == 0:
         return attached
-    d = case_get(case, "boundary.width")  # DESIGN §4: default one particle diameter
+    d = case_get(case, "boundary.width")  # docs/model.md#boundaries: default one particle diameter
     d = float(d) if isinstance(d, (int, float)) and d > 0 else 2.0 * float(r.max())
     width = case_get(case, "ice.width")
     length = case_get(case, "ice.length")
@@ -317,13 +318,13 @@ def far_edge_travel(case):
     """Ship travel (m) from which the waterline stem is within two boundary widths of a
     held far edge x = L (the boundary row and the free row in front of it, which the stem
     squeezes against the rigid wall), or None if the far edge is free or L unknown.
-    The stem starts at x = -ship.start_gap (DESIGN §1)."""
+    The stem starts at x = -ship.start_gap (docs/model.md#conventions)."""
     length = case_get(case, "ice.length")
     if "far" not in held_edges(case) or not isinstance(length, (int, float)):
         return None
     w = case_get(case, "boundary.width")
     if not isinstance(w, (int, float)) or w <= 0:
-        # Default width: one particle diameter, d = H / layers (DESIGN §2, §4).
+        # Default width: one particle diameter, d = H / layers (docs/model.md#packing, #boundaries).
         h = case_get(case, "ice.thickness", 0.6)
         n = case_get(case, "ice.layers", 1)
         w = float(h) / max(int(n), 1) if isinstance(h, (int, float)) else 0.6

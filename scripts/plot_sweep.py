@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plots of an `icedem sweep` directory (issue 7; paper Fig. 6 and 7).
+"""Plots of an `icedem sweep` directory (docs/sweeps.md; paper Fig. 6 and 7).
 
     /usr/bin/python3 scripts/plot_sweep.py DIR [--out PLOTDIR]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Is sleeping ice harmless? (issue 8 point 4)
+"""Is sleeping ice harmless? (docs/model.md#sleeping-ice, docs/performance.md)
 
 Runs a case three times all awake, differing only in the size-jitter seed (ice.seed; the
 jitter itself is set by --jitter, since the demo case has none and the seed would then

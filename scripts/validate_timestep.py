@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Time-step budget check of the validation tier (issue 9, point 6; docs/validation.md).
+"""Time-step budget check of the validation tier (docs/validation.md).
 
 Runs the demo case (assets/cases/demo.toml) four times with `icedem run`:
   * seed runs: ice.size_jitter = JITTER with ice.seed = S1, S2, S3 (default 1, 2, 3), the

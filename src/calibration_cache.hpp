@@ -1,6 +1,6 @@
 // Cache of the virtual strength tests (ice/calibrate.hpp) so that `icedem run` can report
-// the case ice's own flexural strength and modulus (summary.json "empirical", DESIGN §7)
-// without re-running the test every time.
+// the case ice's own flexural strength and modulus (summary.json "empirical",
+// docs/model.md#empirical-formulas) without re-running the test every time.
 //
 // Key: every IceParams field that changes the test result (thickness, density, layers,
 // size_jitter, seed, the contact and bond laws) plus the test's options and a format
@@ -41,9 +41,9 @@ inline bool storeFlexural(const ice::IceParams& p, const ice::CalibrationResult&
   return storeResult(r, p);
 }
 
-/// The DESIGN §6 JSON of a result: flexural_strength or compressive_strength,
-/// effective_modulus, bond_tensile_strength, geometry {...}, plus the peak, first-failure
-/// and broken-bond figures; `curve` [[displacement m, force N], ...] when asked for.
+/// The `icedem calibrate --json` object of a result (docs/calibration.md): flexural_strength or
+/// compressive_strength, effective_modulus, bond_tensile_strength, geometry {...}, plus the peak,
+/// first-failure and broken-bond figures; `curve` [[displacement m, force N], ...] when asked for.
 nlohmann::json calibrationJson(const ice::CalibrationResult& r, bool with_curve = false);
 /// Inverse of calibrationJson (without the curve); throws nlohmann::json::exception.
 ice::CalibrationResult calibrationFromJson(const nlohmann::json& j);

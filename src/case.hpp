@@ -13,7 +13,7 @@
 
 namespace icedem::app {
 
-/// Hull contact law and mesh placement (DESIGN §5; keys ship.*).
+/// Hull contact law and mesh placement (docs/model.md#hull-ice-coupling, #hull; keys ship.*).
 struct ShipConfig {
   std::filesystem::path mesh;      ///< ship.mesh, resolved against the case file's folder
   std::string mesh_units = "m";    ///< ship.mesh_units: m, cm, mm, in, ft
@@ -71,7 +71,7 @@ struct SolverConfig {
 };
 
 /// Ice strength for the empirical resistance formulas (summary.json "empirical"); unset: the
-/// case ice's own values from the virtual tests (DESIGN §7).
+/// case ice's own values from the virtual tests (docs/model.md#empirical-formulas).
 struct EmpiricalConfig {
   std::optional<double> flexural_strength;  ///< ice.flexural_strength, Pa
   std::optional<double> young_modulus;      ///< ice.young_modulus, Pa

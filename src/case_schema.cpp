@@ -285,7 +285,8 @@ std::vector<Entry> buildSchema() {
       [](auto& c) -> auto& { return c.ice.contact.friction; }));
   s.push_back(real(
       "ice.contact.restitution", "", 0.4, kRestitution,
-      "restitution e_pp -> damping ratio by [D1] (" + table1("e_pp") + ")",
+      "restitution e_pp -> damping ratio (docs/model.md#damping-ratio-from-restitution; " +
+          table1("e_pp") + ")",
       [](auto& c) -> auto& { return c.ice.contact.restitution; }));
   // ---- [ice.bond] ----
   s.push_back(real(
@@ -298,7 +299,8 @@ std::vector<Entry> buildSchema() {
       [](auto& c) -> auto& { return c.ice.bond.shear_strength; }));
   s.push_back(real(
       "ice.bond.young_modulus", "Pa", 6.26e8, kPositive,
-      "bond modulus E_b: k_n per area = E_b / (r_i + r_j) (DESIGN §2, from Table 1's dt)",
+      "bond modulus E_b: k_n per area = E_b / (r_i + r_j) (docs/model.md#parallel-bonds; from "
+      "Table 1's dt)",
       [](auto& c) -> auto& { return c.ice.bond.young_modulus; }));
   s.push_back(nanReal(
       "ice.bond.normal_stiffness", "N/m", "from ice.bond.young_modulus", kPositive,
@@ -312,7 +314,7 @@ std::vector<Entry> buildSchema() {
       "lambda: bond radius R = lambda * min(r_i, r_j)",
       [](auto& c) -> auto& { return c.ice.bond.radius_ratio; }));
   s.push_back(nanReal(
-      "ice.bond.damping_ratio", "", "the zeta of ice.contact.restitution [D1]", Range{0.0, 1.0},
+      "ice.bond.damping_ratio", "", "the zeta of ice.contact.restitution", Range{0.0, 1.0},
       "viscous bond damping ratio zeta_b",
       [](auto& c) -> auto& { return c.ice.bond.damping_ratio; }));
   s.push_back(real(
@@ -324,7 +326,7 @@ std::vector<Entry> buildSchema() {
       "water.enabled", true, "buoyancy and drag on; false for dry validation tests",
       [](auto& c) -> auto& { return c.ice.water.enabled; }));
   s.push_back(real(
-      "water.density", "kg/m^3", 1025.0, kPositive, "sea-water density rho_w [D2]",
+      "water.density", "kg/m^3", 1025.0, kPositive, "sea-water density rho_w",
       [](auto& c) -> auto& { return c.ice.water.density; }));
   s.push_back(real(
       "water.drag_coefficient", "", 0.15, kNonNegative,
@@ -358,10 +360,11 @@ std::vector<Entry> buildSchema() {
       [](auto& c) -> auto& { return c.ice.water.surface_z; }));
   s.push_back(boolean(
       "water.sealed_sheet", true,
-      "[D3] sealed floating sheet: a particle whose top is below z_w and that water cannot reach "
+      "sealed floating sheet (docs/model.md#sealed-floating-sheet): a particle whose top is below "
+      "z_w and that water cannot reach "
       "(not at a free edge or crack, not flooded) also displaces the column above it, so the "
       "intact sheet keeps the Winkler support rho_w g of a floating plate (default true); false: "
-      "[D2] sphere buoyancy only, the earlier model (docs/model-sealed-sheet.md)",
+      "sphere buoyancy only (docs/model.md#buoyancy), the earlier model",
       [](auto& c) -> auto& { return c.ice.water.sealed_sheet; }));
   s.push_back(real(
       "water.flooding_speed_factor", "", 1.0, kPositive,
@@ -529,7 +532,8 @@ std::vector<Entry> buildSchema() {
       [](auto& c) -> auto& { return c.ship.contact.friction; }));
   s.push_back(real(
       "ship.contact.restitution", "", 0.3, kRestitution,
-      "hull-ice restitution e_wp -> damping by [D1] (" + table1("e_wp") + ")",
+      "hull-ice restitution e_wp -> damping ratio (docs/model.md#damping-ratio-from-restitution; " +
+          table1("e_wp") + ")",
       [](auto& c) -> auto& { return c.ship.contact.restitution; }));
   // ---- [ship.thrust] (free motion) ----
   s.push_back(optReal(
@@ -1351,7 +1355,7 @@ std::string caseReferenceMarkdown() {
 
 A case file is TOML. Every key below is optional except `ship.mesh`; a missing key takes its
 default, which is the paper's Table 1 case. Relative paths are relative to the case file's folder.
-Units are SI (DESIGN §1). A minimal case:
+Units are SI ([conventions](model.md#conventions)). A minimal case:
 
 ```toml
 [ship]

@@ -1,7 +1,7 @@
 // The case-file schema: ONE table (case_schema.cpp) defines every key of a case file —
 // type, unit, default (the paper's Table 1), allowed range, one-line description — and
 // parsing, validation, `--set KEY=VALUE`, the resolved TOML, `icedem check --json` and
-// docs/case-reference.md are all derived from it (DESIGN §6).
+// docs/case-reference.md are all derived from it.
 //
 // Errors are InputError (exit 2) and name where and what:
 //   case.toml:3:1: unknown key 'ice.thikness' (did you mean 'ice.thickness'?)

@@ -1,5 +1,5 @@
-// DIR/checkpoint.h5: the complete state of a run between two time steps (issue 9, DESIGN §6
-// `icedem run --resume DIR`), enough to continue it bitwise as if it had never stopped.
+// DIR/checkpoint.h5: the complete state of a run between two time steps (`icedem run --resume
+// DIR`, README.md#output-dir), enough to continue it bitwise as if it had never stopped.
 //
 // checkpoint.h5
 //   /                 attributes format (2), icedem_version, git_commit, case_toml (the resolved
@@ -22,7 +22,7 @@
 //   /panels           only with hull panels: sum [P], peak [P] (the open interval, N),
 //                     pressure_area [K] Pa and attributes (the steady-window maxima so far,
 //                     PanelStatistics::State)
-//   /flooding/flooded [N] u8, progress [N]   the sealed sheet's flood state [D3]
+//   /flooding/flooded [N] u8, progress [N]   the sealed sheet's flood state
 //   /sleep            only with solver.sleeping (absent: every particle awake): awake [N] u8,
 //                     quiet_time [N] s, moving [N] u8, bond_force [M x 3] N, contact_force
 //                     [P x 3] N (the last step's loads the wake checks read);
@@ -92,7 +92,7 @@ struct Checkpoint {
   std::vector<ice::Vec3> tangential;
   std::vector<double> overlap;  ///< [P] m, last step's overlaps
   std::vector<coupling::TangentialHistoryEntry> hull_springs;
-  ice::FloodState flood;  ///< [D3] flooded flags and front progress
+  ice::FloodState flood;  ///< flooded flags, front progress (docs/model.md#sealed-floating-sheet)
 
   // Local ice pressure (only with hull panels; empty sums: none).
   std::vector<double> panel_sum, panel_peak;  ///< [P] the open interval (PanelInterval)

@@ -1,4 +1,4 @@
-// The `icedem` command line (DESIGN §6). Commands plug in through commands.hpp.
+// The `icedem` command line (README.md#usage). Commands plug in through commands.hpp.
 #pragma once
 
 #include <functional>

@@ -1,5 +1,5 @@
 // `icedem bench [CASE.toml | --from DIR] [--steps N] [--warmup N] [--threads N] [--json]`
-// (DESIGN §6): performance figures of the full time step. From a case (default: the paper's
+// (README.md#usage): performance figures of the full time step. From a case (default: the paper's
 // assets/cases/snow_dragon.toml) the ship starts with its stem at the ice edge so the hull
 // coupling is exercised from the first step; `--from DIR` starts instead from the state in
 // DIR/checkpoint.h5 (e.g. a run stopped with Ctrl-C in its steady phase: ship in the ice,

@@ -1,5 +1,5 @@
 // `icedem calibrate flexural|compressive CASE.toml [--set K=V]... [--no-cache] [--curve]`
-// (DESIGN §6): virtual strength tests of the case's own ice lattice (ice/calibrate.hpp).
+// (docs/calibration.md): virtual strength tests of the case's own ice lattice (ice/calibrate.hpp).
 // Prints the bond strength used, the specimen and rig, and the result; --json keys
 // flexural_strength | compressive_strength (Pa), effective_modulus (Pa),
 // bond_tensile_strength (Pa), geometry {...} (calibration_cache.hpp calibrationJson).

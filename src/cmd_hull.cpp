@@ -1,5 +1,5 @@
 // `icedem hull MESH [--draught T] [--units U] [--up-axis A] [--forward-axis A]`: load and
-// check a hull mesh, print its particulars (DESIGN §6; issue 4).
+// check a hull mesh, print its particulars (README.md#usage; docs/model.md#hull-particulars).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -85,7 +85,7 @@ void registerHullCommand(CLI::App& app, GlobalOptions& g) {
       "centreline, waterline at the origin; keel at z = -draught) and checked: closed, "
       "consistently outward-wound (fixed with a warning), no degenerate or duplicate "
       "triangles (removed with a warning), plausible size for the units, draught below the "
-      "depth. Exit code 2 when the mesh is unusable. --json prints the DESIGN §7 `hull` object "
+      "depth. Exit code 2 when the mesh is unusable. --json prints the summary.json `hull` object "
       "plus `details`, `mesh` (the checks) and `options`.\n");
   sub->callback([args, &g] {
     const ship::LoadedHull h = ship::loadHull(args->mesh, args->options);

@@ -1,5 +1,5 @@
 // `icedem run CASE.toml [-o DIR] [--set KEY=VALUE]... [--threads N]` and
-// `icedem run --resume DIR [--threads N]` (DESIGN §6). SIGINT and SIGTERM (a scheduler's
+// `icedem run --resume DIR [--threads N]` (README.md#usage). SIGINT and SIGTERM (a scheduler's
 // pre-emption) stop the run after the current step with DIR/checkpoint.h5 written.
 #include <spdlog/spdlog.h>
 

@@ -1,5 +1,5 @@
-// `icedem sweep CASE.toml --vary KEY=V1,V2,... [--vary ...] [-j N] [-o DIR]` (DESIGN §6,
-// issue 7): runs every point of the cross product as a child `icedem run` process, N at a
+// `icedem sweep CASE.toml --vary KEY=V1,V2,... [--vary ...] [-j N] [-o DIR]` (docs/sweeps.md):
+// runs every point of the cross product as a child `icedem run` process, N at a
 // time, with the threads split between them. `icedem sweep SWEEP.toml` takes the case, the
 // --set and the --vary values from a sweep file instead (sweep.hpp, SweepFile, e.g.
 // assets/cases/sweeps/thickness_demo.toml). `--emit slurm` writes a job-array script

@@ -1,4 +1,4 @@
-// The commands of `icedem` (DESIGN §6). Each command lives in its own src/cmd_<name>.cpp
+// The commands of `icedem` (README.md#usage). Each command lives in its own src/cmd_<name>.cpp
 // and defines one register function that adds a CLI11 subcommand to `app`:
 //
 //   void registerXxxCommand(CLI::App& app, GlobalOptions& g) {

@@ -1,9 +1,9 @@
 // Empirical level-ice resistance of a ship: the cross-check printed beside every DEM
-// run (issue 6 item 5; DESIGN §7 `empirical`). Inputs are plain structs so that this
+// run (docs/model.md#empirical-formulas). Inputs are plain structs so that this
 // file depends on neither the ship nor the ice library; src/simulation.cpp fills them
 // from the hull particulars (ship/) and the case's ice.
 //
-// Conventions (both methods, and DESIGN §5 hull particulars):
+// Conventions (both methods, and docs/model.md#hull-particulars):
 //   φ  stem angle: angle between the stem line and the horizontal (the waterplane) at the
 //      waterline, in the ship's centre plane. 90° = vertical stem; icebreakers ≈ 20–30°.
 //   α  waterline entrance angle: angle between the waterline and the centre line at the
@@ -21,7 +21,8 @@
 
 namespace icedem::app {
 
-/// Main particulars the two methods use (DESIGN §5 names, `summary.json` `hull`).
+/// Main particulars the two methods use (docs/model.md#hull-particulars names, `summary.json`
+/// `hull`).
 struct EmpiricalHull {
   double length_waterline = 0.0;         ///< L, m
   double beam = 0.0;                     ///< B, m, beam at the waterline

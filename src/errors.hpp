@@ -1,5 +1,5 @@
 // Exception types that cross the edge between the libraries and the CLI.
-// runCli (cli.hpp) maps them to exit codes (DESIGN §6):
+// runCli (cli.hpp) maps them to exit codes (README.md#usage):
 //   InputError, std::invalid_argument (e.g. ship::MeshError)  -> 2  bad input
 //   DivergenceError                                           -> 3  simulation diverged
 //   any other std::exception                                  -> 1  other failure

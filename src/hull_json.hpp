@@ -1,4 +1,5 @@
-// JSON of hull particulars and mesh checks (DESIGN §7 `hull`; `icedem hull --json`).
+// JSON of hull particulars and mesh checks (summary.json `hull`, docs/model.md#hull-particulars;
+// `icedem hull --json`).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -8,7 +9,7 @@
 
 namespace icedem::app {
 
-/// Exactly the DESIGN §7 `hull` object (summary.json reuses it): length_waterline,
+/// Exactly the summary.json `hull` object (summary.json reuses it): length_waterline,
 /// beam_waterline, depth, draught, displacement_volume, displacement_mass, waterplane_area,
 /// bow_length, parallel_midbody_length, stem_angle_deg, entrance_angle_deg,
 /// flare_angle_deg, triangles, vertices, closed. A value that cannot be computed (NaN) is

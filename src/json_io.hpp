@@ -1,4 +1,4 @@
-// JSON output helpers (summary.json and --json results; DESIGN §7).
+// JSON output helpers (summary.json and --json results; README.md#output-dir).
 #pragma once
 
 #include <filesystem>

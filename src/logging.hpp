@@ -54,7 +54,7 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
 
   /// sim_time s, travel m, fraction of the run in [0, 1], steps_per_second 1/s,
-  /// resistance N (= -F_x, DESIGN §1; shown in kN).
+  /// resistance N (= -F_x, docs/model.md#conventions; shown in kN).
   void update(double sim_time, double travel, double fraction, double steps_per_second,
               double resistance);
   /// Prints the last state once more (TTY: ends the line) and stops; idempotent.

@@ -1,4 +1,4 @@
-// results.h5 + results.xmf of one run (DESIGN §7).
+// results.h5 + results.xmf of one run (README.md#output-dir, docs/model.md#outputs).
 //
 // results.h5
 //   /                      attributes case_toml (resolved case), icedem_version, git_commit
@@ -10,7 +10,7 @@
 //   /snapshots/NNNNNN/     attribute time (s); NNNNNN = 000000, 000001, ... in write order
 //          position  [N x 3] m      velocity [N x 3] m/s
 //          radius    [N] m          floe     [N] floe label (uint32)
-//          flooded   [N] 1 water on the particle's top, 0 sealed (uint8) [D3]
+//          flooded   [N] 1 water on the particle's top, 0 sealed (uint8)
 //   /bonds/pairs     [M x 2] particle indices (uint32)
 //          intact/NNNNNN [M]  1 intact, 0 broken (uint8), attribute time; one per snapshot
 //          contact_force [N] N, |summed ice-contact and hull forces| per sphere (paper Fig. 4)

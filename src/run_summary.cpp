@@ -30,7 +30,7 @@ IceStrength empiricalIceStrength(const CaseConfig& config) {
     return s;
   }
   // The same ice as the DEM run: the virtual three-point bending test of the case's lattice
-  // (DESIGN §7), cached by the hash of the ice parameters.
+  // (docs/model.md#empirical-formulas), cached by the hash of the ice parameters.
   try {
     const IceStrengthEstimate e = calibratedIceStrength(config.ice);
     std::string from;

@@ -1,5 +1,5 @@
-// Pieces of summary.json (DESIGN §7) that are not the loop's own: the floe statistics and
-// the empirical cross-check (Lindqvist 1989, Riska et al. 1997) for the run's hull and ice.
+// Pieces of summary.json (docs/model.md#outputs) that are not the loop's own: the floe statistics
+// and the empirical cross-check (Lindqvist 1989, Riska et al. 1997) for the run's hull and ice.
 #pragma once
 
 #include <nlohmann/json.hpp>

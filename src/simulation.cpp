@@ -43,7 +43,7 @@ nlohmann::json sleepCountsJson(const ice::SleepState& s) {
 using Clock = std::chrono::steady_clock;
 using Eigen::Vector3d;
 
-/// Mean of the hull load over one output interval (DESIGN §7 /loads rows).
+/// Mean of the hull load over one output interval (/loads rows, docs/model.md#global-load).
 struct LoadAccumulator {
   Vector3d force = Vector3d::Zero();
   Vector3d moment = Vector3d::Zero();
@@ -60,8 +60,8 @@ struct LoadAccumulator {
   }
 };
 
-/// The case's hull, loaded and checked (DESIGN §5) before the sheet is generated, so that a bad
-/// mesh fails in milliseconds whatever the sheet's size. Throws ship::MeshError (exit 2).
+/// The case's hull, loaded and checked (docs/model.md#hull) before the sheet is generated, so that
+/// a bad mesh fails in milliseconds whatever the sheet's size. Throws ship::MeshError (exit 2).
 ship::LoadedHull loadCaseHull(const CaseConfig& c) {
   ship::MeshOptions mesh_options;
   mesh_options.units = c.ship.mesh_units;
@@ -266,7 +266,8 @@ struct Simulation::Impl {
       ice.setParallelThreshold(o.parallel_threshold);
       coupling->setParallelThreshold(o.parallel_threshold);
     }
-    // The waterline stem starts ship.start_gap ahead of the ice edge x = 0 (DESIGN §1).
+    // The waterline stem starts ship.start_gap ahead of the ice edge x = 0
+    // (docs/model.md#conventions).
     start_x = -c.ship.start_gap - particulars.bow_x;
     motion = makeShipMotion(c, hull.mesh, particulars, Vector3d(start_x, 0.0, 0.0));
     free_ship = c.ship.motion == "free";
@@ -442,16 +443,17 @@ struct Simulation::Impl {
 
   double travel() const { return motion->pose().position.x() - start_x; }
 
-  /// One time step: the phases of the physics in order (DESIGN §2-5).
+  /// One time step: the phases of the physics in order (docs/model.md#one-time-step).
   void step() {
     if (config.solver.sleeping) ice.setWakeRegion(worldBox(hull_lo, hull_hi, motion->pose()));
     ice.beginStep();        // sleep/wake; zero forces; refresh the Verlet list when needed
-    ice.computeContacts();  // ice-ice spring-dashpot + Coulomb (DESIGN §2, [D1])
+    ice.computeContacts();  // ice-ice spring-dashpot + Coulomb (docs/model.md#contacts)
     ice.computeBonds();     // parallel bonds: F_n, F_s, M_n, M_s (paper Fig. 2a)
-    ice.computeWater();     // gravity, buoyancy [D2], drag [3]
-    ice.computeBoundary();  // edge springs and walls (DESIGN §4)
-    last_load = coupling->apply(motion->pose(), ice.particles(), ice.state(), dt,
-                                ice.dampVelocity(), ice.dampAngularVelocity());  // DESIGN §5
+    ice.computeWater();     // gravity, buoyancy, drag [3] (docs/model.md#buoyancy)
+    ice.computeBoundary();  // edge springs and walls (docs/model.md#boundaries)
+    last_load =
+        coupling->apply(motion->pose(), ice.particles(), ice.state(), dt, ice.dampVelocity(),
+                        ice.dampAngularVelocity());  // docs/model.md#hull-ice-coupling
     ice.integrate(dt);
     motion->advance(dt, last_load);
     breaks.clear();
@@ -631,7 +633,7 @@ RunOutcome Simulation::run() {
   const auto wallNow = [&] {
     return std::chrono::duration<double>(Clock::now() - wall_start).count();
   };
-  // Wall time spent writing output (summary.json output_seconds; issue 8: <= 5 % of the run).
+  // Wall time spent writing output (summary.json output_seconds; target: <= 5 % of the run).
   struct OutputTimer {
     double& total;
     Clock::time_point start = Clock::now();
@@ -728,7 +730,7 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
   out["icedem_version"] = icedem_version;  // as results.h5's root attributes
   out["git_commit"] = git_commit;
 
-  // Steady phase (DESIGN §7): default window from the bow length, overridable.
+  // Steady phase (docs/model.md#steady-window): default window from the bow length, overridable.
   const SteadyWindow window = resolveSteadyWindow(
       defaultSteadyWindow(particulars.bow_length, config.ship.start_gap, config.ice.length),
       config.analysis.steady_start, config.analysis.steady_end);
@@ -761,8 +763,9 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
 
   out["fracture"] = {{"broken_bonds", tensile + shear}, {"tensile", tensile}, {"shear", shear}};
   {
-    // [D3]: particles with water on their top (free edges, crack faces, flooded since) and
-    // the rest; with water.sealed_sheet = false every particle counts as flooded.
+    // docs/model.md#sealed-floating-sheet: particles with water on their top (free edges, crack
+    // faces, flooded since) and the rest; with water.sealed_sheet = false every particle counts as
+    // flooded.
     const std::uint32_t flooded = ice.floodedCount();
     out["sheet"] = {{"sealed_model", config.ice.water.sealed_sheet},
                     {"sealed", ice.particles().size() - flooded},

@@ -1,9 +1,9 @@
-// Steady-phase statistics of the hull load history (issue 6 item 3; DESIGN §7 `steady`).
+// Steady-phase statistics of the hull load history (docs/model.md#steady-window).
 //
 //   travel d:  0 ──── start_gap ──── start_gap + L_bow ═══ steady ═══ start_gap + L − L_bow ──
 //   stem at:  −gap       x = 0 (ice edge)   x = L_bow                  x = L − L_bow
 //
-// The ship starts with its waterline stem at x = −start_gap (DESIGN §1), so after a
+// The ship starts with its waterline stem at x = −start_gap (docs/model.md#conventions), so after a
 // travel d the stem is at x = d − start_gap. The default window is the stretch from the
 // stem one bow length into the ice until it is one bow length from the far edge x = L.
 #pragma once
@@ -23,8 +23,8 @@ struct SteadyWindow {
   double end_distance = 0.0;    ///< m of ship travel
 };
 
-/// DESIGN §7 default: [start_gap + bow_length, start_gap + ice_length − bow_length].
-/// bow_length: m, the hull's bow length (waterline stem to the start of the parallel
+/// Default (docs/model.md#steady-window): [start_gap + bow_length, start_gap + ice_length −
+/// bow_length]. bow_length: m, the hull's bow length (waterline stem to the start of the parallel
 /// midbody); start_gap: m (`ship.start_gap`); ice_length: m (`ice.length`). The window
 /// is inverted (start > end) when the ice field is shorter than two bow lengths;
 /// steadyStats then reports no samples and says why.
@@ -43,13 +43,13 @@ SteadyWindow resolveSteadyWindow(const SteadyWindow& fallback, std::optional<dou
 
 struct SteadyStats {
   SteadyWindow window;
-  /// Statistics of the force on the hull (DESIGN §1, world frame, N) over the rows in
-  /// the window: mean, the signed value of largest magnitude per component, and the
-  /// population standard deviation sqrt(Σ(F − F̄)²/n). All zero when samples == 0.
+  /// Statistics of the force on the hull (docs/model.md#conventions, world frame, N) over the rows
+  /// in the window: mean, the signed value of largest magnitude per component, and the population
+  /// standard deviation sqrt(Σ(F − F̄)²/n). All zero when samples == 0.
   Eigen::Vector3d mean_force = Eigen::Vector3d::Zero();  ///< N
   Eigen::Vector3d max_force = Eigen::Vector3d::Zero();   ///< N, max |component|, signed value
   Eigen::Vector3d std_force = Eigen::Vector3d::Zero();   ///< N
-  double mean_resistance = 0.0;                          ///< N, mean of R = −F_x (DESIGN §1)
+  double mean_resistance = 0.0;                          ///< N, mean of R = −F_x
   double max_resistance = 0.0;                           ///< N, largest R = −F_x in the window
   std::size_t samples = 0;         ///< rows in the window; 0: no statistics (report null)
   std::vector<std::string> notes;  ///< why samples == 0, or that the data end early
@@ -58,7 +58,7 @@ struct SteadyStats {
 };
 
 /// distance: [n] m of ship travel of each load row; force: [n] N, the row's mean force
-/// on the hull (DESIGN §7 /loads). Rows are not required to be sorted. Throws
+/// on the hull (/loads, docs/model.md#global-load). Rows are not required to be sorted. Throws
 /// std::invalid_argument when the two spans differ in length (analysis edge, not a step).
 SteadyStats steadyStats(std::span<const double> distance, std::span<const Eigen::Vector3d> force,
                         SteadyWindow window);

@@ -1,4 +1,4 @@
-// Parameter studies (`icedem sweep`, DESIGN §6, issue 7): the cross product of `--vary`
+// Parameter studies (`icedem sweep`, docs/sweeps.md): the cross product of `--vary`
 // values, one `icedem run` per point, a manifest that makes the sweep resumable, and the
 // results table. The process management (local child processes, signals) lives in
 // cmd_sweep.cpp; everything here is pure and testable.
@@ -120,7 +120,7 @@ std::string errorTail(const std::string& log_text, std::size_t max_chars = 400);
 /// The column names of sweep.csv (varied keys after "index").
 std::vector<std::string> sweepCsvColumns(const nlohmann::json& manifest);
 
-/// sweep.csv: one row per point, reading each done point's summary.json (DESIGN §7). SI
+/// sweep.csv: one row per point, reading each done point's summary.json (docs/model.md#outputs). SI
 /// units (N, s); empty cells for values a point does not have (not done, or null).
 std::string sweepCsv(const std::filesystem::path& dir, const nlohmann::json& manifest);
 

@@ -13,3 +13,13 @@ foreach(dir ${test_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Comments and documents cite the repository's own docs, never an outside note, an issue number
+# or a commit hash, and every docs/ anchor they name exists (scripts/check_doc_refs.py). The
+# self-test checks that the checker catches each kind of offence on a mutated copy of the tree.
+add_test(NAME doc_references COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_doc_refs.py
+                                     ${PROJECT_SOURCE_DIR})
+add_test(NAME doc_references_self_test
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_doc_refs.py --self-test
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(doc_references doc_references_self_test PROPERTIES LABELS unit TIMEOUT 60)

@@ -40,7 +40,8 @@ HullContactForce hullContactForce(const HullContactCoefficients& k, double mass,
 HullContactForce hullContactForce(const HullContactCoefficients& k, double mass, double depth,
                                   const Vector3d& normal, const Vector3d& v_damp,
                                   const Vector3d& v_incr, const Vector3d& spring, double dt) {
-  // Normal: DESIGN §2 with m* = m_i (the hull is infinitely massive, §5).
+  // Normal: the ice contact law with m* = m_i (the hull is infinitely massive;
+  // docs/model.md#hull-ice-coupling).
   const double c_n = 2.0 * k.damping_ratio * std::sqrt(mass * k.normal_stiffness);
   const double v_n = v_damp.dot(normal);
   const double f_n = k.normal_stiffness * depth - c_n * v_n;

@@ -139,7 +139,7 @@ void HullIceCoupling::Impl::ensureParticles(std::uint32_t n) {
 }
 
 // Room for the per-step candidate arrays, the contact records and the per-sphere triangle
-// lists, so that apply() does not allocate in the step (issue 8): candidates are spheres
+// lists, so that apply() does not allocate in the step: candidates are spheres
 // whose centre lies in the hull AABB grown by r_max + skin, so at most as many as fit in that
 // box at the density of a close packing (0.74 of its volume in spheres of the smallest
 // radius), and at most N. The box is the body-frame one (upright hull; a turned hull's world
@@ -201,8 +201,8 @@ bool HullIceCoupling::Impl::sharesVertex(const FeatureKey& x, const FeatureKey& 
   return false;
 }
 
-// Feature rule (DESIGN §5 "one force per touching hull feature"). For one sphere (centre c,
-// radius r, body frame):
+// Feature rule ("one force per touching hull feature", docs/model.md#hull-ice-coupling). For one
+// sphere (centre c, radius r, body frame):
 //  1. every candidate triangle gives its exact closest point q_t and Voronoi feature; it
 //     touches when |c - q_t| < r.
 //  2. An edge or vertex point is a real contact only if it is a local minimum of the distance

@@ -67,7 +67,7 @@ void NeighbourList::build(std::span<const Vec3> x, std::span<const double> r, do
   // Counting sort of the particles into cells; within a cell, ascending particle id.
   cell_of_.resize(n);
   // The grid has at most 4 N + 64 cells (above): room for that, so a growing bounding box of
-  // the ice does not reallocate in the step (issue 8).
+  // the ice does not reallocate in the step.
   if (cell_start_.capacity() < 4 * std::size_t(n) + 65) {
     cell_start_.reserve(4 * std::size_t(n) + 65);
     counts_.reserve(4 * std::size_t(n) + 65);  // first the per-cell cursor, then per particle

@@ -6,8 +6,9 @@
 namespace icedem::ice {
 
 double dampingRatio(double restitution) {
-  // [D1]: the ratio whose damped linear oscillator returns e after half a period.
-  // e >= 1 is elastic (zeta = 0); e -> 0 is the critically damped limit (zeta -> 1).
+  // docs/model.md#damping-ratio-from-restitution: the ratio whose damped linear oscillator returns
+  // e after half a period. e >= 1 is elastic (zeta = 0); e -> 0 is the critically damped limit
+  // (zeta -> 1).
   if (restitution >= 1.0) return 0.0;
   if (restitution <= 0.0) return 1.0;
   const double ln_e = std::log(restitution);

@@ -119,7 +119,7 @@ Scene levelIceSheet(const IceParams& p) {
     v->reserve(estimate);
 
   // The rows of layer 0 are centred in y, so that the held port and starboard edges are
-  // mirror images (DESIGN §4); every layer gets the same shift to stay close-packed.
+  // mirror images (docs/model.md#packing); every layer gets the same shift to stay close-packed.
   const int rows0 = static_cast<int>(std::floor((p.width - 2.0 * r + eps) / h)) + 1;
   const double y_shift = 0.5 * (p.width - 2.0 * r - (rows0 - 1) * h);
   for (int layer = 0; layer < p.layers; ++layer) {
@@ -143,7 +143,7 @@ Scene levelIceSheet(const IceParams& p) {
   if (n == 0) throw std::invalid_argument("ice: the sheet has no particles");
 
   if (p.layers > 1 && p.water.enabled) {
-    // Rigid vertical shift Δ of the lattice so that Σ buoyancy = Σ weight [D2].
+    // Rigid vertical shift Δ of the lattice so that Σ buoyancy = Σ weight (docs/model.md#packing).
     double weight = 0.0;
     for (double m : s.model.mass) weight += m;
     auto buoyant = [&](double shift) {

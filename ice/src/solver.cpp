@@ -74,7 +74,7 @@ void parallelForList(const std::vector<std::uint32_t>& list, int threads, std::i
 
 /// Capacity for `count` items with 50 % headroom when it must grow: the Verlet list grows as
 /// broken ice packs, and the per-pair arrays then reallocate a few times per run instead of
-/// at every rebuild that adds a pair (no allocation in the step once grown; issue 8).
+/// at every rebuild that adds a pair (no allocation in the step once grown).
 template <class V>
 void reserveFor(V& v, std::size_t count) {
   if (v.capacity() < count) v.reserve(count + count / 2 + 64);
@@ -176,7 +176,8 @@ void IceSolver::initialise(Scene scene) {
     }
     inv_cell_size_[i] = 1.0 / std::sqrt(cell_area_[i]);
   }
-  // [D3]: the scene's free edges are flooded; everything is with the sealed model off.
+  // docs/model.md#sealed-floating-sheet: the scene's free edges are flooded; everything is with the
+  // sealed model off.
   if (!params_.water.sealed_sheet) {
     flood_.flooded.assign(n, 1);
   } else if (scene.flooded.size() == n) {
@@ -233,7 +234,7 @@ void IceSolver::buildBonds(std::vector<std::array<std::uint32_t, 2>> pairs) {
     const double rb = law.radius_ratio * std::min(ri, rj);
     const double area = law::kPi * rb * rb;
     const double inertia = 0.25 * law::kPi * rb * rb * rb * rb;
-    // k̄_n per area: E_b/(r_i + r_j), or the given k̄_n A in N/m (DESIGN §2).
+    // k̄_n per area: E_b/(r_i + r_j), or the given k̄_n A in N/m (docs/model.md#parallel-bonds).
     const double kn_area = std::isnan(law.normal_stiffness) ? law.young_modulus / (ri + rj)
                                                             : law.normal_stiffness / area;
     const double ks_area = kn_area / law.stiffness_ratio;
@@ -649,7 +650,7 @@ void IceSolver::updateSleep() {
   const std::uint8_t* flooded = flood_.flooded.data();
   for (std::uint32_t i = 0; i < n; ++i) {
     const bool near_ship = inWakeRegion(x[i]);
-    // [D3] being flooded: sealed, top under water, a flooded neighbour. Its buoyancy is about
+    // Being flooded: sealed, top under water, a flooded neighbour. Its buoyancy is about
     // to drop, so it may not sleep through it (the front needs its step-by-step progress).
     const bool flooding = water && !flooded[i] && x[i].z() + rad[i] < z_w && floodedNeighbour(i);
     if (!awake[i]) {
@@ -775,17 +776,17 @@ void IceSolver::beginStep() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Contacts (paper Fig. 2b, DESIGN §2, [D1]).
+// Contacts (paper Fig. 2b, docs/model.md#contacts).
 // Reads: positions, velocities, angular velocities, radii, masses, the tangential history.
 // Writes: per-pair overlap, normal force, history, force/torques; then gathers into
 // state.force / state.torque. Normal n = (x_j - x_i)/|x_j - x_i|, overlap δ = r_i + r_j - |·|,
 // contact point x_c = x_i + (r_i - δ/2) n. Relative velocity of j's surface at x_c w.r.t.
 // i's: v_c = v_j - v_i - (r_j - δ/2) ω_j × n - (r_i - δ/2) ω_i × n.
 //   F_n = K_n δ + c_n δ̇  (δ̇ = -v_c·n with the predicted full-step velocities, c_n =
-//         2ζ√(m* K_n), not clamped: exact [D1] up to O(dt²))
+//         2ζ√(m* K_n), not clamped: the exact restitution up to O(dt²))
 //   ξ  ← ξ turned into the current tangent plane (magnitude kept) + v_t dt_{n-1}
 //   F_t = -K_s ξ, capped at μ|F_n| (then ξ = -F_t/K_s: the spring slides)
-// Force on j: F_n n + F_t; on i the opposite. No tangential dashpot (DESIGN §2 has none).
+// Force on j: F_n n + F_t; on i the opposite. No tangential dashpot (docs/model.md#contacts).
 void IceSolver::computeContacts() {
   PhaseTimer t{times_.contacts};
   const double kn = params_.contact.normal_stiffness;
@@ -971,16 +972,16 @@ void IceSolver::computeBonds() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Water and gravity (docs/model.md#buoyancy; docs/model-sealed-sheet.md for [D3]).
+// Water and gravity (docs/model.md#buoyancy, #sealed-floating-sheet, #drag).
 // Reads: positions, velocities, angular velocities, radii, masses, cell areas, flood flags.
 // Adds into force/torque:
-//   gravity -m g ẑ; buoyancy ρ_w g V(s) ẑ through the centre [D2]; a sealed particle whose
+//   gravity -m g ẑ; buoyancy ρ_w g V(s) ẑ through the centre; a sealed particle whose
 //   top is below the water, Δz = z_w - (z_c + r) > 0, also displaces the column above it:
-//   + ρ_w g A_c Δz ẑ [D3];
+//   + ρ_w g A_c Δz ẑ;
 //   drag -½ C_d ρ_w A_p |u| u, u = v - v_w, A_p = law::projectedArea [3];
 //   rotational drag -½ C_m ρ_w r⁵ |ω| ω scaled by the immersed volume fraction V/V_sphere
-//   (a dry sphere feels no water; DESIGN §3 gives the fully immersed law).
-// Flooding front [D3]: a sealed particle with Δz > 0 and a neighbour through an intact bond
+//   (a dry sphere feels no water; docs/model.md#drag).
+// Flooding front: a sealed particle with Δz > 0 and a neighbour through an intact bond
 // that is flooded and has water over its top is being flooded; the front crosses its cell at c = C
 // √(g Δz), progress += c Δt_{n-1} / √A_c (Δt_{n-1} = lastStep()), and it floods (permanently) once
 // progress reaches 1. The pass reads the flags as they were at the start of the phase and a second
@@ -1019,7 +1020,7 @@ void IceSolver::computeWater() {
     if (!flooded[i]) {
       const double dz = wp.surface_z - (x[i].z() + r);  // still water over the top, m
       if (dz > 0.0) {
-        displaced += cell[i] * dz;  // [D3] the sealed column
+        displaced += cell[i] * dz;  // the sealed column
         if (floodedNeighbour(static_cast<std::uint32_t>(i))) {
           progress[i] += front * std::sqrt(g * dz) * inv_size[i];
           if (progress[i] >= 1.0) any_front.store(true, std::memory_order_relaxed);
@@ -1054,8 +1055,8 @@ void IceSolver::computeWater() {
 }
 
 // ---------------------------------------------------------------------------------------
-// Boundary (DESIGN §4): kBoundary particles get a vertical spring k_v to their rest height
-// and a damper c_v = 2 ζ √(m k_v) (ζ of the contact restitution), on top of gravity and
+// Boundary (docs/model.md#boundaries): kBoundary particles get a vertical spring k_v to their rest
+// height and a damper c_v = 2 ζ √(m k_v) (ζ of the contact restitution), on top of gravity and
 // buoyancy; their horizontal motion is held in integrate().
 void IceSolver::computeBoundary() {
   PhaseTimer t{times_.boundary};
@@ -1157,7 +1158,7 @@ void IceSolver::breakBonds(double time, std::vector<BondBreak>& breaks) {
       const double rt = sigma[b] / st, rs = tau[b] / ss;
       bs.intact[b] = 0;
       const auto [i, j] = bond_model_.pairs[b];
-      flood_.flooded[i] = flood_.flooded[j] = 1;  // a crack face lets the water in [D3]
+      flood_.flooded[i] = flood_.flooded[j] = 1;  // a crack face lets the water in
       const Vec3 d = state_.position[j] - state_.position[i];
       const double ri = model_.radius[i], rj = model_.radius[j];
       breaks.push_back({time, static_cast<std::uint32_t>(b),

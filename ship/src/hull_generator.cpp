@@ -1,4 +1,4 @@
-// Parametric icebreaker hull (issue 4). See hull_generator.hpp for the shape.
+// Parametric icebreaker hull. See hull_generator.hpp for the shape.
 #include "icedem/ship/hull_generator.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Meh loading and checks (DESIGN §1, §5; issue 4). See hull_loader.hpp for the contract.
+// Mesh loading and checks (docs/model.md#hull, #conventions). See hull_loader.hpp for the contract.
 #include "icedem/ship/hull_loader.hpp"
 
 #include <assimp/postprocess.h>

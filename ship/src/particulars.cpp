@@ -1,4 +1,4 @@
-// Hull particular and hydrostatics (DESIGN §5, §7; issue 4). See particulars.hpp.
+// Hull particular and hydrostatics (docs/model.md#hull-particulars). See particulars.hpp.
 #include "icedem/ship/particulars.hpp"
 
 #include <Eigen/Geometry>
@@ -52,7 +52,7 @@ Particulars computeParticulars(const TriangleMesh& mesh, double draught, double 
   p.waterline_z = zw;
 
   // Displacement by the divergence theorem over the surface below the waterline, closed by
-  // the waterplane z = zw [issue 4]. With heights z' = z - zw measured from the waterline,
+  // the waterplane z = zw. With heights z' = z - zw measured from the waterline,
   // the fields F = (0,0,z'), (0,0,x z'), (0,0,y z'), (0,0,z'^2/2) vanish on the waterplane,
   // so only the submerged hull pieces contribute:
   //   V = sum n_z A <z'>,  V x_B = sum n_z A <x z'>, ...,  A_wp = -sum n_z A
@@ -184,8 +184,8 @@ Particulars computeParticulars(const TriangleMesh& mesh, double draught, double 
   const double x_lo = foremostX(mesh, z_lo), x_hi = foremostX(mesh, z_hi);
   const double phi = (z_hi > z_lo) ? std::atan2(z_hi - z_lo, x_hi - x_lo) : kNaN;
   p.stem_angle_deg = phi * kDeg;
-  // Flare psi = atan(tan phi / sin alpha) [DESIGN §5], written with atan2 so that a vertical
-  // stem (phi = 90 deg) gives 90 deg.
+  // Flare psi = atan(tan phi / sin alpha) (docs/model.md#hull-particulars), written with atan2 so
+  // that a vertical stem (phi = 90 deg) gives 90 deg.
   p.flare_angle_deg = std::atan2(std::sin(phi), std::cos(phi) * std::sin(alpha)) * kDeg;
   return p;
 }

@@ -11,7 +11,7 @@ target_compile_definitions(app_tests PRIVATE ICEDEM_SOURCE_DIR="${PROJECT_SOURCE
 add_dependencies(app_tests icedem)
 gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# Zero allocations per step (issue 8): its own binary, since it replaces the global operator new.
+# Zero allocations per step: its own binary, since it replaces the global operator new.
 add_executable(alloc_tests alloc_test.cpp)
 target_link_libraries(alloc_tests PRIVATE icedem_app GTest::gtest_main icedem_warnings)
 target_compile_definitions(alloc_tests PRIVATE ICEDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,4 @@
-// Zero allocations in the time step (issue 8 point 2): a counting global operator new (every
+// Zero allocations in the time step (docs/performance.md): a counting global operator new (every
 // replaceable form) in its own test binary, a small Simulation with a hull (test_util.hpp
 // tinyCase()), a warm-up, then Simulation::step() must not allocate over many steps --
 // with sleeping off and on. Only operator new is counted (the C++ allocations of std::vector,

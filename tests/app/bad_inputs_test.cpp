@@ -1,4 +1,4 @@
-// The bad-input corpus (issue 9, item 4): every entry of tests/bad_inputs/corpus.json runs the
+// The bad-input corpus (README.md#bad-inputs): every entry of tests/bad_inputs/corpus.json runs the
 // built icedem as a child process (posix_spawn) and must exit with the listed code (2 bad
 // input, 3 divergence) within the time limit, never die from a signal or a sanitizer report,
 // and print a message on stderr that contains the listed substring (the key, file or problem).
@@ -34,7 +34,8 @@ using testing::ScratchDir;
 
 using testing::kSanitized;
 
-/// Limit per entry [s] on the child's CPU time (user + system): issue 9 asks for 1 s;
+/// Limit per entry [s] on the child's CPU time (user + system): the contract is 1 s
+/// (README.md#bad-inputs);
 /// ASan+UBSan builds run ~3-10x slower. CPU time, because the wall time of a child on a
 /// loaded 2-core CI machine (ctest -j 2) includes waiting for a core. A hang is still caught:
 /// the child is killed after kWallLimit of wall time.

@@ -40,10 +40,10 @@ TEST(CaseDefaults, EqualPaperTable1) {
   EXPECT_EQ(c.ship.contact.friction, 0.1);           // mu_wp
   EXPECT_EQ(c.ship.contact.restitution, 0.3);        // e_wp
   EXPECT_EQ(c.ship.speed, 1.028);                    // V_ship
-  // Paper text and DESIGN.
+  // Paper text and docs/model.md.
   EXPECT_EQ(c.ice.water.drag_coefficient, 0.15);  // C_d of [3]
   EXPECT_EQ(c.ship.draught, 9.0);                 // Snow Dragon draught
-  EXPECT_EQ(c.ice.bond.young_modulus, 6.26e8);    // DESIGN §2, from Table 1's dt
+  EXPECT_EQ(c.ice.bond.young_modulus, 6.26e8);    // docs/model.md#parallel-bonds, from Table 1's dt
   EXPECT_EQ(c.time.step_fraction, 1.0 / 30.0);    // [5]
   EXPECT_EQ(c.ship.contact.normal_stiffness, c.ice.contact.normal_stiffness);
   EXPECT_EQ(c.ice.water.density, 1025.0);

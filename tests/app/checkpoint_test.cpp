@@ -1,4 +1,4 @@
-// Reliability of a run (issue 9): determinism across thread counts and repeated runs, and
+// Reliability of a run: determinism across thread counts and repeated runs, and
 // checkpoint/resume — in process, after SIGTERM and after kill -9 — giving results bitwise
 // equal to those of an uninterrupted run.
 #include "checkpoint.hpp"
@@ -83,7 +83,7 @@ std::map<std::string, std::vector<unsigned char>> resultBytes(const fs::path& fi
     add("snapshots/" + name + "/velocity", false);
     add("snapshots/" + name + "/floe", true);
     add("snapshots/" + name + "/contact_force", false);
-    add("snapshots/" + name + "/flooded", true);  // the sealed sheet's flood state [D3]
+    add("snapshots/" + name + "/flooded", true);  // the sealed sheet's flood state
     add("bonds/intact/" + name, true);
   }
   return out;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Test of scripts/plot_run.py on a small synthetic run directory (DESIGN §7 layout).
+"""Test of scripts/plot_run.py on a small synthetic run directory (README.md#output-dir layout).
 
 Builds results.h5 + summary.json by hand (a 50 x 20 hexagonal sheet of 0.6 m spheres
 with a channel of known broken floes), runs the script and checks that every picture is

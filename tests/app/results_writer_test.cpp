@@ -1,5 +1,5 @@
-// results.h5 / results.xmf per DESIGN §7: layout, values, buffering across flushes, and a
-// file that stays readable when the writer process dies mid-run.
+// results.h5 / results.xmf per README.md#output-dir: layout, values, buffering across flushes, and
+// a file that stays readable when the writer process dies mid-run.
 #include "results_writer.hpp"
 
 #include <gtest/gtest.h>

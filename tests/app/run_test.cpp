@@ -1,4 +1,4 @@
-// `icedem run` end to end on tiny cases: the output contract (DESIGN §7), input errors
+// `icedem run` end to end on tiny cases: the output contract (README.md#output-dir), input errors
 // (exit 2), the divergence guard (exit 3) and a clean stop on SIGTERM.
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -59,7 +59,7 @@ TEST(Run, OutputContract) {
   const auto out = dir / "out";
   ASSERT_EQ(run({"run", case_file.string(), "-o", out.string(), "--quiet", "--threads", "2"}), 0);
 
-  // summary.json: every DESIGN §7 key, SI units.
+  // summary.json: every documented key (docs/model.md#outputs), SI units.
   const auto s = readJson(out / "summary.json");
   for (const char* k : {"particles", "bonds", "time_step", "steps", "simulated_time",
                         "wall_seconds", "particle_steps_per_second", "threads", "steady",
@@ -115,7 +115,7 @@ TEST(Run, OutputContract) {
             s["fracture"]["tensile"].get<int>() + s["fracture"]["shear"].get<int>());
   EXPECT_NEAR(s["hull"]["draught"].get<double>(), 0.7, 1e-9);
 
-  // results.h5: datasets and shapes of DESIGN §7.
+  // results.h5: datasets and shapes of README.md#output-dir.
   hid_t f = H5Fopen((out / "results.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   for (const char* a : {"case_toml", "icedem_version", "git_commit"})

@@ -1,4 +1,4 @@
-// `icedem sweep` (issue 7): expansion of --vary, up-front validation (exit 2 naming the
+// `icedem sweep` (docs/sweeps.md): expansion of --vary, up-front validation (exit 2 naming the
 // key), sweep files (the same expansion as --vary; the shipped paper studies; errors naming
 // file:line and key -- more bad sweep files in tests/bad_inputs), a failing point that does
 // not stop the others, resume after SIGTERM running only the missing points, the Slurm

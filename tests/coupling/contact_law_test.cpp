@@ -1,4 +1,4 @@
-// The sphere-hull contact law (DESIGN §2, §5) against closed-form values.
+// The sphere-hull contact law (docs/model.md#hull-ice-coupling) against closed-form values.
 #include "icedem/coupling/contact_law.hpp"
 
 #include <gtest/gtest.h>
@@ -39,7 +39,7 @@ TEST(HullContactLaw, SpringAndDashpotNormalForce) {
   const double c_n = 2.0 * hullDampingRatio(0.3) * std::sqrt(m * 3.8e7);
   f = hullContactForce(k, m, delta, n, -1.0 * n, Vector3d::Zero(), 1e-5);
   EXPECT_NEAR(f.normal_force, 3.8e7 * delta + c_n, 1e-6);
-  // Separating fast: the unclamped dashpot pulls (DESIGN §2 accepts this).
+  // Separating fast: the unclamped dashpot pulls (docs/model.md#contacts accepts this).
   f = hullContactForce(k, m, 1e-6, n, 10.0 * n, Vector3d::Zero(), 1e-5);
   EXPECT_LT(f.normal_force, 0.0);
 }

@@ -1,5 +1,5 @@
 // Hull contact forces booked on hull panels (HullIceCoupling::setPanels; panel rule in
-// hull_coupling.hpp, docs/local-pressure.md#assignment).
+// hull_coupling.hpp, docs/local-pressure.md#assignment-of-a-contact-to-a-panel).
 #include <gtest/gtest.h>
 
 #include <random>

@@ -1,7 +1,6 @@
 // Floe labelling (ice/src/floes.cpp) against a brute-force oracle: breadth-first search
 // over an adjacency list of the intact bonds, on random graphs and on a hexagonal
-// lattice with random bond breakage (issue 3: "Floe labelling equals a brute-force
-// connected-components count on random bond breakages").
+// lattice with random bond breakage.
 #include "icedem/ice/floes.hpp"
 
 #include <gtest/gtest.h>
@@ -94,7 +93,7 @@ TEST(Floes, RandomGraphsMatchBreadthFirstSearch) {
 }
 
 /// Hexagonal lattice of nx × ny spheres (rows offset by half a diameter), bonds to the
-/// 6 neighbours, like the ice sheet generator builds it (DESIGN §2).
+/// 6 neighbours, like the ice sheet generator builds it (docs/model.md#packing).
 std::vector<Pair> hexLattice(std::uint32_t nx, std::uint32_t ny) {
   std::vector<Pair> pairs;
   auto id = [nx](std::uint32_t ix, std::uint32_t iy) { return iy * nx + ix; };
@@ -199,7 +198,7 @@ TEST(Floes, ParentSheetIsTheFloeHoldingBoundaryParticles) {
 }
 
 TEST(Floes, DiscCutFromTheGeneratedSheetIsTheOnlyBrokenFloe) {
-  // The level-ice generator's sheet (DESIGN §2, one layer of 0.6 m spheres, boundary on
+  // The level-ice generator's sheet (docs/model.md#packing, one layer of 0.6 m spheres, boundary on
   // both sides and the far end); break every bond crossing the circle of radius 3 m
   // around (10, 0). Expected: 2 floes, the disc broken off and the rest attached to the
   // held edges; the disc's area = its sphere count × the generator's cell area, and

@@ -1,8 +1,8 @@
-// Unit tests of the sealed sheet [D3] (ice/src/solver.cpp computeWater,
-// docs/model-sealed-sheet.md): the buoyancy of a sealed and a flooded particle against the closed
-// form, the free edges of the generated sheet, crack faces, the front's rule (it needs a flooded
-// neighbour with water over it), sealed_sheet = false, thread-count independence and the sleeping
-// path.
+// Unit tests of the sealed sheet (ice/src/solver.cpp computeWater,
+// docs/model.md#sealed-floating-sheet): the buoyancy of a sealed and a flooded particle against the
+// closed form, the free edges of the generated sheet, crack faces, the front's rule (it needs a
+// flooded neighbour with water over it), sealed_sheet = false, thread-count independence and the
+// sleeping path.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,7 +43,7 @@ TEST(Flooding, SealedParticleUnderWaterDisplacesItsColumn) {
   EXPECT_NEAR(buoyancyOf(ice, 0), rho_g * (v + area * 1.0), 1e-9);
   ice.flood(0);
   EXPECT_NEAR(buoyancyOf(ice, 0), rho_g * v, 1e-9);
-  // Above water the column term is zero, sealed or not: the free sphere's [D2] buoyancy.
+  // Above water the column term is zero, sealed or not: the free sphere's buoyancy.
   IceSolver dry(p, pair(p, 0.1, area));
   const double s = law::immersedDepth(0.1, r, 0.0);
   EXPECT_NEAR(buoyancyOf(dry, 1), rho_g * law::capVolume(s, r), 1e-9);

@@ -1,4 +1,4 @@
-// Unit tests of ice/src/neighbours.cpp: the Verlet list equals brute force (STYLE 9).
+// Unit tests of ice/src/neighbours.cpp: the Verlet list equals brute force.
 #include "icedem/ice/neighbours.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,5 @@
-// Unit tests of ice/src/params.cpp: [D1] and parameter validation.
+// Unit tests of ice/src/params.cpp: the damping ratio from the restitution
+// (docs/model.md#damping-ratio-from-restitution) and parameter validation.
 #include "icedem/ice/params.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +14,7 @@ TEST(Params, DampingRatioD1) {
   EXPECT_DOUBLE_EQ(dampingRatio(1.0), 0.0);
   const double e = 0.4;
   const double z = dampingRatio(e);
-  // Inverse of [D1]: e = exp(-pi zeta / sqrt(1 - zeta^2)).
+  // Inverse of the damping ratio from the restitution: e = exp(-pi zeta / sqrt(1 - zeta^2)).
   EXPECT_NEAR(std::exp(-M_PI * z / std::sqrt(1 - z * z)), e, 1e-14);
   EXPECT_NEAR(z, 0.2799, 1e-4);
 }

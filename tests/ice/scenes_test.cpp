@@ -1,4 +1,4 @@
-// Unit tests of ice/src/scenes.cpp: the level-ice generator (DESIGN §2) and the rigs.
+// Unit tests of ice/src/scenes.cpp: the level-ice generator (docs/model.md#packing) and the rigs.
 #include "icedem/ice/scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -43,7 +43,7 @@ TEST(Scenes, InteriorSpheresHaveSixBondsAndFloatAtEquilibrium) {
       EXPECT_EQ(degree[i], 6) << i;
       ++six;
     }
-    // Free-sphere equilibrium [D2]: buoyancy = weight.
+    // Free-sphere equilibrium (docs/model.md#buoyancy): buoyancy = weight.
     const double sub = law::immersedDepth(x.z(), 0.3, 0.0);
     EXPECT_NEAR(p.water.density * law::capVolume(sub, 0.3) / s.model.mass[i], 1.0, 1e-12);
   }

@@ -27,7 +27,7 @@ TEST(Solver, ContactAloneGivesTheLongerStep) {
   const IceSolver s(p, twoSpheres(p, 0.3, 0.1, 1.0));
   const auto lim = s.stableTimeStep();
   EXPECT_EQ(lim.spring, "contact normal");
-  EXPECT_NEAR(lim.dt * 1e6, 131.0, 0.5);  // DESIGN §2: "the contact stiffness alone: 131 µs"
+  EXPECT_NEAR(lim.dt * 1e6, 131.0, 0.5);  // docs/model.md#time-step: the contact spring alone
 }
 
 namespace {

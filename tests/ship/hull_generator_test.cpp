@@ -1,4 +1,4 @@
-// The parametric icebreaker hull and the committed Snow Dragon asset (issue 4 tests).
+// The parametric icebreaker hull and the committed Snow Dragon asset.
 #include "icedem/ship/hull_generator.hpp"
 
 #include <gtest/gtest.h>

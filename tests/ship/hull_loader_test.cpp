@@ -1,4 +1,4 @@
-// Mesh loading, unit/axis conversion and checks (issue 4 tests).
+// Mesh loading, unit/axis conversion and checks.
 #include "icedem/ship/hull_loader.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Hydrostatics and particulars against closed-form values (issue 4 tests).
+// Hydrostatics and particulars against closed-form values.
 #include "icedem/ship/particulars.hpp"
 
 #include <gtest/gtest.h>

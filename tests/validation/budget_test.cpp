@@ -87,7 +87,8 @@ CaseConfig budgetCase(const std::vector<std::string>& overrides) {
 }
 
 /// Potential energy of the buoyancy of a sphere of radius r whose bottom is b = z_w − (z_c − r)
-/// below the still water (J): ρ_w g ∫₀^b V(s) db with V the immersed cap of [D2]
+/// below the still water (J): ρ_w g ∫₀^b V(s) db with V the immersed cap
+/// (docs/model.md#buoyancy)
 /// (docs/model.md#buoyancy), = ρ_w g π s³ (4r − s)/12 for b in [0, 2r], linear in b beyond.
 /// column_area A_c > 0 adds the sealed sheet's water column above a submerged top,
 /// ρ_w g A_c (b − 2r)²/2 for b > 2r (docs/model.md#sealed-floating-sheet).

@@ -1,4 +1,4 @@
-# Coupling validation (issue 5): analytic plate / edge / vertex / crease contacts, Newton's
+# Coupling validation: analytic plate / edge / vertex / crease contacts, Newton's
 # third law, brute-force oracle, drop / slide / stick dynamics.
 add_executable(coupling_validation
   ${CMAKE_CURRENT_LIST_DIR}/coupling_plate_test.cpp

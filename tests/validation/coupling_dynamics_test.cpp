@@ -1,4 +1,4 @@
-// Issue 5 validation: a sphere dropped onto an inclined hull face under gravity (water off),
+// Coupling validation: a sphere dropped onto an inclined hull face under gravity (water off),
 // integrated here with symplectic Euler. Restitution e_wp within 2 %; on a slope steeper than
 // atan(mu) it slides with tangential force mu F_n; shallower it sticks; with free rotation it
 // rolls without slipping at a = 5/7 g sin(theta).
@@ -56,7 +56,7 @@ struct Integrator {
 
 // Gravity acting during the 5.7 ms contact lowers the measured ratio by up to ~2 % for
 // e = 0.3 at 3.1 m/s; with gravity switched off (the sphere launched at the same speed) the
-// undamped-end dashpot gives [D1] exactly, up to the time step.
+// undamped-end dashpot gives the restitution exactly, up to the time step.
 TEST(CouplingDynamics, DropOntoInclinedFaceGivesRestitution) {
   const double r = 0.3, dt = 1e-5;
   for (const double g : {kG, 0.0})
@@ -94,7 +94,8 @@ TEST(CouplingDynamics, DropOntoInclinedFaceGivesRestitution) {
 
 // At the simulation's step (Table 1: dt = 47.029 us) with the ice solver's leapfrog
 // scheme, the dashpot fed with the predicted full-step velocity v + F_prev dt/(2m) (the
-// damp_velocity overload of apply) reproduces [D1]; the half-step (lagged) velocity does not.
+// damp_velocity overload of apply) reproduces the restitution; the half-step (lagged) velocity does
+// not.
 TEST(CouplingDynamics, RestitutionAtThePaperStepWithPredictedDashpotVelocity) {
   const double r = 0.3, dt = 47.029e-6;
   for (const double e : {0.1, 0.3, 0.6}) {

@@ -1,4 +1,4 @@
-// Issue 5 validation: convex edge and vertex of a box, concave 90° crease, Newton's third law
+// Coupling validation: convex edge and vertex of a box, concave 90° crease, Newton's third law
 // every step, and a brute-force closest-feature oracle on random sphere/mesh configurations.
 #include <gtest/gtest.h>
 

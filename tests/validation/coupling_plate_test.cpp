@@ -1,4 +1,4 @@
-// Issue 5 validation: a sphere pressed by delta into a flat plate (regular and random
+// Coupling validation: a sphere pressed by delta into a flat plate (regular and random
 // triangulations, plate rotated and moved by the hull pose) and slid along paths crossing
 // faces, edges and vertices: normal force = K delta within 0.1 % at every sample, direction =
 // plate normal, exactly one contact.

@@ -1,4 +1,4 @@
-# Ice solver validation (issue 3): analytic references with stated tolerances. One
+# Ice solver validation: analytic references with stated tolerances. One
 # executable from every tests/validation/ice_*_test.cpp; label "validation".
 file(GLOB ICE_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/ice_*_test.cpp)
 add_executable(ice_validation ${ICE_VALIDATION_SOURCES})

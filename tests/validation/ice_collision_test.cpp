@@ -1,5 +1,5 @@
 // Validation: two-sphere head-on and oblique collisions, gravity and water off
-// (DESIGN §2 contact law, [D1], [4]).
+// (docs/model.md#contacts, #damping-ratio-from-restitution, [4]).
 #include <gtest/gtest.h>
 
 #include <cmath>

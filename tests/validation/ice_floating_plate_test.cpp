@@ -1,4 +1,4 @@
-// Validation: the sealed sheet [D3] (docs/model-sealed-sheet.md) as a floating elastic plate on
+// Validation: the sealed sheet (docs/model.md#sealed-floating-sheet) as a floating elastic plate on
 // the Winkler foundation k = ρ_w g -- Hertz's infinite plate under a point load and the
 // semi-infinite strip under an edge line load, against their closed forms, with the sheet's
 // modulus and strength from the case's own virtual bending test (calibrate.hpp).
@@ -58,7 +58,7 @@ double freeboard(const IceParams& p, double r) {
 //  * at 4 f, Hertz with k = ρ_w g: most of the load is then carried by sealed columns;
 //  * at ½ f, Hertz with the foundation of the spheres' own waterplane,
 //    k_wp = ρ_w g π (2 r s - s²) / A_c (0.44 ρ_w g for Table 1's densities): below one
-//    freeboard no top is under water, the column term is zero and the sealed sheet is the [D2]
+//    freeboard no top is under water, the column term is zero and the sealed sheet is the unsealed
 //    sheet (docs/model-sealed-sheet.md, "Limits");
 //  * water.sealed_sheet = false misses Hertz (k = ρ_w g) by more than 10 % at 2 f and 4 f.
 // Printed, not asserted: 1 f and 2 f, between the two regimes (measured 1.31 and 1.15 times
@@ -122,7 +122,7 @@ TEST(FloatingPlate, HertzPointLoadOnTheSealedSheet) {
       p_prev = p_goal;
     }
     EXPECT_TRUE(br.empty());
-    std::printf("[measured] %s sheet, %u particles, %u flooded\n", sealed ? "sealed" : "[D2]-only",
+    std::printf("[measured] %s sheet, %u particles, %u flooded\n", sealed ? "sealed" : "unsealed",
                 n, ice.floodedCount());
     return w;
   };
@@ -138,9 +138,8 @@ TEST(FloatingPlate, HertzPointLoadOnTheSealedSheet) {
   const auto open = measure(false, open_levels);
   for (std::size_t q = 0; q < open_levels.size(); ++q) {
     const double w_ref = open_levels[q] * f;
-    std::printf(
-        "[measured] Hertz [D2]-only: w0 = %.4f m, closed form %.4f m (%.2f f), ratio %.3f\n",
-        open[q], w_ref, open_levels[q], open[q] / w_ref);
+    std::printf("[measured] Hertz unsealed: w0 = %.4f m, closed form %.4f m (%.2f f), ratio %.3f\n",
+                open[q], w_ref, open_levels[q], open[q] / w_ref);
   }
   // The spheres' waterplane at rest against the cell (A_c = L B / N of the 20 m sheet).
   const double s_eq = law::equilibriumImmersion(r, p0.density, p0.water.density);
@@ -186,7 +185,7 @@ TEST(FloatingPlate, SemiInfiniteStripUnderAnEdgeLineLoad) {
     double w_half = -1.0, p_first = -1.0, x_first = -1.0;
     bool broke = false;
   };
-  // until_break = false: only up to P_b / 2 (the [D2]-only contrast).
+  // until_break = false: only up to P_b / 2 (the unsealed contrast).
   auto run = [&](bool sealed, bool until_break) {
     IceParams q = p;
     q.water.sealed_sheet = sealed;
@@ -242,14 +241,14 @@ TEST(FloatingPlate, SemiInfiniteStripUnderAnEdgeLineLoad) {
   std::printf("[measured] strip breaking load %.1f N/m, closed form %.1f N/m, ratio %.3f\n",
               p_first, p_break, p_first / p_break);
   std::printf(
-      "[measured] strip [D2]-only: edge deflection at P_b/2 %.4f m (ratio %.3f; -1: broke "
+      "[measured] strip unsealed: edge deflection at P_b/2 %.4f m (ratio %.3f; -1: broke "
       "first), first break at %.1f N/m (%.3f P_b)\n",
       open.w_half, open.w_half / w_ref, open.p_first, open.p_first / p_break);
   ASSERT_TRUE(o.broke) << "no bond broke up to 1.5 P_b";
   EXPECT_NEAR(w_half / w_ref, 1.0, 0.15);
   EXPECT_NEAR(x_first / x_crack, 1.0, 0.25);
   EXPECT_NEAR(p_first / p_break, 1.0, 0.25);
-  // Without the sealed column ([D2] only) the strip loses its support beyond one freeboard.
-  // (It either breaks before P_b/2 or bends more than the closed form allows.)
+  // Without the sealed column (sphere buoyancy only) the strip loses its support beyond one
+  // freeboard. (It either breaks before P_b/2 or bends more than the closed form allows.)
   EXPECT_TRUE(open.w_half < 0.0 ? open.broke : open.w_half / w_ref > 1.15);
 }

@@ -1,6 +1,6 @@
-// Validation: an intact floating sheet with boundaries (DESIGN §2-4) stays at rest, and
-// the internal forces of a violently moving, breaking sheet balance (Newton's third law
-// for linear and angular momentum) every step.
+// Validation: an intact floating sheet with boundaries (docs/model.md#the-ice-sheet) stays at rest,
+// and the internal forces of a violently moving, breaking sheet balance (Newton's third law for
+// linear and angular momentum) every step.
 #include <gtest/gtest.h>
 
 #include <cmath>

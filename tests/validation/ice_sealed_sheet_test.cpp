@@ -1,4 +1,4 @@
-// Validation of the sealed floating sheet [D3] (docs/model-sealed-sheet.md): an unloaded sealed
+// Validation of the sealed floating sheet (docs/model.md#sealed-floating-sheet): an unloaded sealed
 // sheet at rest, the flooding front under a rigid plate, a pushed-down patch that stays dry.
 // The floating-plate closed forms (Hertz, the semi-infinite strip) are in
 // ice_floating_plate_test.cpp.
@@ -83,7 +83,7 @@ std::vector<int> hopsFromFlooded(const IceSolver& ice) {
 }  // namespace
 
 // 4.4 At rest. Closed form: a sealed particle whose top is above the water gets the free
-// sphere's buoyancy [D2] (the column term is zero), so the generated sheet, each sphere at the
+// sphere's buoyancy (the column term is zero), so the generated sheet, each sphere at the
 // free sphere's floating height z_eq = z_w - s + r (law::equilibriumImmersion), is in
 // equilibrium. Tolerance: max speed < 1e-6 m/s and every centre within 1e-7 m of z_eq after 1e4
 // steps; no particle floods. Establishes that the sealed model adds nothing at rest (a column
@@ -198,7 +198,8 @@ TEST(SealedSheet, FloeHeldUnderWaterFloodsAtTheFrontSpeed) {
 // 0.4 m/s until its underside is 0.3 m under water, then held 1.5 s (the front crosses the
 // 1.5 m of the pad at c = √(g Δz) ≥ 1.7 m/s in < 1 s). Counted: the particles under the pad
 // (centre within its radius), all with their top under water by then. Establishes the
-// "sealed" half of [D3]: no water gets onto an intact sheet except over a free edge or a crack.
+// "sealed" half of the model: no water gets onto an intact sheet except over a free edge or a
+// crack.
 TEST(SealedSheet, PatchPushedDownAwayFromTheFreeEdgeStaysDry) {
   IceParams p;  // entry edge x = 0 free (flooded), the other three held
   p.bond.tensile_strength = p.bond.shear_strength = 1e9;

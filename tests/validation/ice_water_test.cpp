@@ -1,4 +1,5 @@
-// Validation: a free floating sphere [D2] — equilibrium immersion and heave period.
+// Validation: a free floating sphere (docs/model.md#buoyancy) — equilibrium immersion and heave
+// period.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// End-to-end checks of the ship-in-ice simulation (issue 6): a golden regression against
+// End-to-end checks of the ship-in-ice simulation: a golden regression against
 // committed values, mirror symmetry of the lateral load, and resistance growing with
 // the ice thickness. Runs through the Simulation class exactly as `icedem run` does.
 //
@@ -128,7 +128,7 @@ TEST(RunPhysics, MirrorSymmetricLatticeGivesNoSideForce) {
 
 TEST(RunPhysics, SymmetricHullHasNoMeanSideForce) {
   // A symmetric hull head-on into ice centred on its track: the steady mean F_y must vanish
-  // up to fracture noise; criterion |mean F_y| < 5 % of the mean resistance (issue 6).
+  // up to fracture noise; criterion |mean F_y| < 5 % of the mean resistance.
   const std::string merged = R"(
 [ice]
 length = 16.0

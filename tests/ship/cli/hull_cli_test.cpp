@@ -1,4 +1,4 @@
-// `icedem hull` through runCli (text, --json, exit codes; DESIGN §6, issue 4).
+// `icedem hull` through runCli (text, --json, exit codes; README.md#usage).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -100,7 +100,7 @@ TEST(HullCli, BadMeshIsExitCode2) {
 
 namespace {
 
-// DESIGN §7: JSON never holds NaN; a value that cannot be computed is null with a note.
+// docs/model.md#outputs: JSON never holds NaN; a value that cannot be computed is null with a note.
 TEST(HullJson, NaNBecomesNullWithANote) {
   icedem::ship::Particulars p;
   p.length_waterline = 160.0;
@@ -112,7 +112,7 @@ TEST(HullJson, NaNBecomesNullWithANote) {
   EXPECT_TRUE(j["flare_angle_deg"].is_null());
   ASSERT_TRUE(j.contains("notes"));
   EXPECT_EQ(j["notes"].size(), 2u);
-  EXPECT_EQ(j.size(), 16u);  // the 15 DESIGN §7 keys + notes
+  EXPECT_EQ(j.size(), 16u);  // the 15 summary.json `hull` keys + notes
   EXPECT_EQ(nlohmann::json::parse(j.dump()), j);
 }
 

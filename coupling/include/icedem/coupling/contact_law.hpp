@@ -1,6 +1,6 @@
-// Sphere-hull contact law (DESIGN §2 and §5): linear spring-dashpot normal force plus a
-// tangential spring with history capped by Coulomb friction. The hull is rigid and
-// infinitely massive, so the effective mass is the sphere's, m* = m_i.
+// Sphere-hull contact law (docs/model.md#hull-ice-coupling, #contacts): linear spring-dashpot
+// normal force plus a tangential spring with history capped by Coulomb friction. The hull is rigid
+// and infinitely massive, so the effective mass is the sphere's, m* = m_i.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,13 +15,14 @@ struct HullContactCoefficients {
   double normal_stiffness = 0.0;      ///< K_n, N/m
   double tangential_stiffness = 0.0;  ///< K_s = K_n / stiffness_ratio, N/m
   double friction = 0.0;              ///< mu_wp
-  double damping_ratio = 0.0;         ///< zeta of e_wp by [D1]
+  double damping_ratio = 0.0;  ///< zeta of e_wp (docs/model.md#damping-ratio-from-restitution)
 
   static HullContactCoefficients from(const ice::ContactLaw& law);
 };
 
-/// Damping ratio from restitution, [D1]: zeta = -ln e / sqrt(pi^2 + ln^2 e); e >= 1 gives 0.
-/// (Same formula as ice::dampingRatio; kept here so coupling/ does not need ice's sources.)
+/// Damping ratio from restitution (docs/model.md#damping-ratio-from-restitution): zeta = -ln e /
+/// sqrt(pi^2 + ln^2 e); e >= 1 gives 0. (Same formula as ice::dampingRatio; kept here so coupling/
+/// does not need ice's sources.)
 double hullDampingRatio(double restitution);
 
 /// Result of one contact evaluation.
@@ -38,10 +39,10 @@ struct HullContactForce {
 ///   spring      tangential spring from the previous step, already in this step's tangent plane
 ///   dt          s
 /// Normal: F_n = K_n delta - c_n v_n, c_n = 2 zeta sqrt(m K_n), v_n = v_rel·n; the dashpot is
-/// not clamped (DESIGN §2), so [D1] gives the restitution exactly.
+/// not clamped (docs/model.md#contacts), so the damping ratio gives the restitution exactly.
 /// Tangential: s <- s + v_t dt, f_t = -K_s s, |f_t| <= mu |F_n|; on slip s is reset to
-/// -f_t / K_s (the spring stays at the Coulomb limit). No tangential dashpot (DESIGN §2 names
-/// none).
+/// -f_t / K_s (the spring stays at the Coulomb limit). No tangential dashpot
+/// (docs/model.md#contacts names none).
 HullContactForce hullContactForce(const HullContactCoefficients& k, double mass, double depth,
                                   const Eigen::Vector3d& normal, const Eigen::Vector3d& v_rel,
                                   const Eigen::Vector3d& spring, double dt);

@@ -1,5 +1,5 @@
-// Exact point-triangle geometry for the hull-ice coupling (DESIGN §5, paper Fig. 3b).
-// Pure functions, no state, no allocation: the narrow phase of HullIceCoupling and the
+// Exact point-triangle geometry for the hull-ice coupling (docs/model.md#hull-ice-coupling, paper
+// Fig. 3b). Pure functions, no state, no allocation: the narrow phase of HullIceCoupling and the
 // brute-force oracles of the tests use the same definitions of "closest point" and
 // "feature".
 //
@@ -40,7 +40,7 @@ TrianglePoint closestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vect
 /// Welds vertices closer than `tolerance` (m) and returns, for every input vertex, the index
 /// of its representative (the lowest input index of its cluster). Meshes from STL repeat each
 /// vertex once per triangle; after welding, a shared edge or vertex has one identity, which is
-/// what "one force per touching feature" (DESIGN §5) is keyed on.
+/// what "one force per touching feature" (docs/model.md#hull-ice-coupling) is keyed on.
 std::vector<std::uint32_t> weldVertices(const std::vector<Eigen::Vector3d>& vertices,
                                         double tolerance);
 

@@ -1,6 +1,6 @@
-// Hull-ice coupling (DESIGN §5, paper §2.2 and §3): contacts between the rigid triangle-mesh
-// hull and the ice spheres, their forces on the spheres, and the reaction summed into the
-// global hull load.
+// Hull-ice coupling (docs/model.md#hull-ice-coupling, paper §2.2 and §3): contacts between the
+// rigid triangle-mesh hull and the ice spheres, their forces on the spheres, and the reaction
+// summed into the global hull load.
 //
 // One apply() call, in three timed phases (CouplingTimes):
 //
@@ -17,12 +17,12 @@
 //           serial, fixed-order reduction into the hull load (thread-count independent)
 //           and, with setPanels, into the force on each hull panel.
 //
-// Panel rule (docs/local-pressure.md#assignment): a contact's force goes to the panel under
-// its contact point on the triangle the contact is booked on (ship::HullPanels::panelAt). A
-// face contact is booked on its triangle. An edge or vertex contact (a point shared by
-// several triangles, possibly of different panels) is booked on the incident triangle the
-// sphere leans on most: the largest face-normal . contact-normal; within 1e-9 of each other
-// (coplanar triangles: flat plating) the lowest triangle index.
+// Panel rule (docs/local-pressure.md#assignment-of-a-contact-to-a-panel): a contact's force goes to
+// the panel under its contact point on the triangle the contact is booked on
+// (ship::HullPanels::panelAt). A face contact is booked on its triangle. An edge or vertex contact
+// (a point shared by several triangles, possibly of different panels) is booked on the incident
+// triangle the sphere leans on most: the largest face-normal . contact-normal; within 1e-9 of each
+// other (coplanar triangles: flat plating) the lowest triangle index.
 //
 // Bullet (double precision) stays behind the pimpl: no Bullet type in this header.
 #pragma once
@@ -86,8 +86,8 @@ class HullIceCoupling {
   /// Most feature contacts one sphere can have in one step (a sphere in a concave corner has 3).
   static constexpr int kMaxContacts = 8;
 
-  /// body_mesh: closed, outward-wound hull in the body frame (DESIGN §1); triangles are used
-  /// one-sided: a sphere whose centre is behind a face it overlaps is pushed out along the
+  /// body_mesh: closed, outward-wound hull in the body frame (docs/model.md#conventions); triangles
+  /// are used one-sided: a sphere whose centre is behind a face it overlaps is pushed out along the
   /// outward normal. hull_law: K_n, K_n/K_s, mu_wp, e_wp. skin (m, >= 0): cache margin of the
   /// per-sphere triangle lists (0 = query the BVH every step).
   /// Throws std::invalid_argument for an empty mesh, bad indices or a negative skin.
@@ -98,7 +98,7 @@ class HullIceCoupling {
   HullIceCoupling& operator=(const HullIceCoupling&) = delete;
 
   /// Adds the hull contact force and torque on every touching sphere into state.force/torque
-  /// (DESIGN §5) and returns the ice load on the hull: F = -Σ f_i,
+  /// (docs/model.md#hull-ice-coupling) and returns the ice load on the hull: F = -Σ f_i,
   /// M = Σ (x_c - x_ref) × (-f_i), x_ref = pose.position. Reads state.position, velocity,
   /// angular_velocity and particles.radius, mass. Advances the tangential springs by dt (s).
   /// Allocates only while its buffers grow to their high-water mark.

@@ -1,4 +1,4 @@
-// Parallel bonds (Potyondy & Cundall 2004; paper Fig. 2a, [1], [2]; DESIGN §2).
+// Parallel bonds (Potyondy & Cundall 2004; paper Fig. 2a, [1], [2]; docs/model.md#parallel-bonds).
 //
 //        i  ( R̄ )  j        n = (x_j - x_i)/|x_j - x_i|, contact point x_c on the axis at
 //      (  o==|==o  )        distance l_i = |x_j - x_i| r_i/(r_i + r_j) from x_i.
@@ -64,7 +64,7 @@ struct BondState {
   // A broken bond keeps the loads it had when it failed; it exerts nothing afterwards.
 };
 
-/// One bond failure (DESIGN §7 /fracture).
+/// One bond failure (/fracture, docs/model.md#bond-failure).
 struct BondBreak {
   double time;         ///< s
   std::uint32_t bond;  ///< index into BondModel::pairs

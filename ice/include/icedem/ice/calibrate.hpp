@@ -1,4 +1,4 @@
-// Virtual strength tests of the ice lattice (issue 3 item 11; DESIGN §6 `icedem calibrate`).
+// Virtual strength tests of the ice lattice (`icedem calibrate`, docs/calibration.md).
 //
 // Three-point bending (flexural strength, apparent modulus):
 //

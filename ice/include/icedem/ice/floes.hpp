@@ -1,4 +1,4 @@
-// Floes: connected components of the intact-bond graph (issue 3 item 9; DESIGN §7
+// Floes: connected components of the intact-bond graph (docs/model.md#floes;
 // `/snapshots/NNNNNN/floe`, `summary.json` `floes`).
 //
 //   particles ──(intact bonds)──> union-find ──> label[N] ──> area[F], particles[F]
@@ -10,7 +10,7 @@
 // "Broken floes" vs the parent sheet: the statistics of the broken channel must count
 // the pieces broken off the sheet, not the sheet itself. The rule used here
 // (`attachedFloes`): a floe is part of the parent sheet if it holds at least one
-// boundary particle (ParticleFlag::kBoundary, DESIGN §4: held by the rigid edges, so
+// boundary particle (ParticleFlag::kBoundary, docs/model.md#boundaries: held by the rigid edges, so
 // still attached to the surrounding ice); when no particle is flagged, the largest floe
 // (ties: lowest id) is the sheet. Every other floe is a broken floe.
 #pragma once

@@ -1,6 +1,6 @@
-// Small pure functions of the ice model: contact time [4], floating sphere [D2], the
-// immersed projected areas of the drag [3]. No state; each is tested on its own
-// against closed-form values (tests/ice/laws_test.cpp).
+// Small pure functions of the ice model: contact time [4], floating sphere
+// (docs/model.md#buoyancy), the immersed projected areas of the drag [3]. No state; each is tested
+// on its own against closed-form values (tests/ice/laws_test.cpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,12 +18,12 @@ inline double contactTime(double stiffness, double mass, double zeta) {
   return kPi / std::sqrt(2.0 * stiffness / mass * (1.0 - zeta * zeta));
 }
 
-/// Immersed depth of a sphere [D2]: s = clamp(z_w - (z_c - r), 0, 2r), m.
+/// Immersed depth of a sphere (docs/model.md#buoyancy): s = clamp(z_w - (z_c - r), 0, 2r), m.
 inline double immersedDepth(double z_centre, double radius, double z_water) {
   return std::clamp(z_water - (z_centre - radius), 0.0, 2.0 * radius);
 }
 
-/// Volume of a spherical cap of height s on a sphere of radius r [D2]: pi s^2 (3r - s)/3, m^3.
+/// Volume of a spherical cap of height s on a sphere of radius r: pi s^2 (3r - s)/3, m^3.
 inline double capVolume(double s, double r) {
   return kPi * s * s * (3.0 * r - s) / 3.0;
 }
@@ -62,16 +62,17 @@ inline Eigen::Vector3d dragForce(const Eigen::Vector3d& u, double s, double r, d
   return (-0.5 * c_d * rho_w * projectedArea(u, s, r) * u.norm()) * u;
 }
 
-/// Normal force of the linear spring-dashpot (paper Fig. 2b, DESIGN §2), N, repulsive
+/// Normal force of the linear spring-dashpot (paper Fig. 2b, docs/model.md#contacts), N, repulsive
 /// positive: F_n = K_n δ - c_n v_n with δ > 0 the overlap and v_n the separation rate
 /// (m/s, positive when the spheres move apart), c_n = 2ζ√(m* K_n). Not clamped: a small
-/// pull at the end of a contact is the price of the exact restitution of [D1].
+/// pull at the end of a contact is the price of the exact restitution
+/// (docs/model.md#damping-ratio-from-restitution).
 inline double contactNormalForce(double overlap, double separation_rate, double k_n, double c_n) {
   return k_n * overlap - c_n * separation_rate;
 }
 
-/// Tangential spring with history and Coulomb cap (DESIGN §2). `spring` (ξ, m, in/out) is
-/// the stored elongation: it is first turned into the plane ⟂ n keeping its length, then
+/// Tangential spring with history and Coulomb cap (docs/model.md#contacts). `spring` (ξ, m, in/out)
+/// is the stored elongation: it is first turned into the plane ⟂ n keeping its length, then
 /// incremented by the tangential relative displacement `slip` (m, ⟂ n) of the step. The
 /// force on the second sphere is F_t = -K_s ξ, capped at μ|F_n|; when capped the spring is
 /// shortened to ξ = -F_t/K_s (sliding). Returns F_t, N.
@@ -96,8 +97,8 @@ inline Eigen::Vector3d contactTangentialForce(const Eigen::Vector3d& n, const Ei
 }
 
 /// Immersed depth s in [0, 2r] at which a free sphere of density rho_i floats in water
-/// of density rho_w [D2]: rho_w pi s^2 (3r - s)/3 = rho_i 4/3 pi r^3. Bisection to
-/// machine precision (the volume is monotonic in s). rho_i >= rho_w returns 2r (sunk).
+/// of density rho_w (docs/model.md#buoyancy): rho_w pi s^2 (3r - s)/3 = rho_i 4/3 pi r^3. Bisection
+/// to machine precision (the volume is monotonic in s). rho_i >= rho_w returns 2r (sunk).
 double equilibriumImmersion(double radius, double rho_i, double rho_w);
 
 }  // namespace icedem::ice::law

@@ -1,4 +1,4 @@
-// Physical inputs of the level-ice model (DESIGN §2-4). Plain data: the case file
+// Physical inputs of the level-ice model (docs/model.md#the-ice-sheet). Plain data: the case file
 // (src/) fills it, tests build it directly. Defaults are the paper's Table 1.
 #pragma once
 
@@ -13,15 +13,15 @@ namespace icedem::ice {
 
 inline constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 
-/// Linear spring-dashpot + Coulomb contact law (DESIGN §2, [D1]).
+/// Linear spring-dashpot + Coulomb contact law (docs/model.md#contacts).
 struct ContactLaw {
   double normal_stiffness = 3.8e7;  ///< K_n, N/m (Table 1)
   double stiffness_ratio = 2.0;     ///< K_n / K_s, tangential spring K_s = K_n / ratio
   double friction = 0.3;            ///< Coulomb coefficient mu (Table 1: mu_pp)
-  double restitution = 0.4;  ///< normal restitution e -> damping ratio by [D1] (Table 1: e_pp)
+  double restitution = 0.4;         ///< normal restitution e -> damping ratio (Table 1: e_pp)
 };
 
-/// Parallel bond (Potyondy & Cundall 2004; DESIGN §2, paper [1], [2]).
+/// Parallel bond (Potyondy & Cundall 2004; docs/model.md#parallel-bonds, paper [1], [2]).
 struct BondLaw {
   double tensile_strength = 1.2e6;   ///< sigma_t, Pa (Table 1 "maximum bonding strength")
   double shear_strength = 1.2e6;     ///< tau_s, Pa
@@ -29,11 +29,11 @@ struct BondLaw {
   double normal_stiffness = kUnset;  ///< k_n*A in N/m; when set it replaces young_modulus
   double stiffness_ratio = 2.0;      ///< k_n / k_s
   double radius_ratio = 1.0;         ///< lambda: bond radius R = lambda * min(r_i, r_j)
-  double damping_ratio = kUnset;     ///< zeta_b; unset -> zeta of the ice contact restitution [D1]
+  double damping_ratio = kUnset;     ///< zeta_b; unset -> zeta of the ice contact restitution
   double gap_tolerance = 0.05;       ///< bond every pair whose gap at generation < tolerance * d
 };
 
-/// Which edges of the sheet are held (DESIGN §4). World frame: x ahead, y port.
+/// Which edges of the sheet are held (docs/model.md#boundaries). World frame: x ahead, y port.
 enum class Edge : std::uint8_t {
   Entry /* x = 0 */,
   Far /* x = L */,
@@ -62,9 +62,9 @@ struct WaterParams {
       0.15;  ///< C_m: M = -1/2 C_m rho_w r^5 |w| w (not in the paper)
   Eigen::Vector3d current = Eigen::Vector3d::Zero();  ///< v_w, m/s, world frame
   double surface_z = 0.0;                             ///< z_w, m
-  /// [D3] (docs/model-sealed-sheet.md): a sealed particle whose top is below z_w also
+  /// docs/model.md#sealed-floating-sheet: a sealed particle whose top is below z_w also
   /// displaces the water column above it over its plan-view cell; false: every particle is
-  /// flooded from the start ([D2] buoyancy only, the earlier model).
+  /// flooded from the start (sphere buoyancy only, the earlier model).
   bool sealed_sheet = true;
   /// C of the flooding front speed c = C sqrt(g dz), dz the depth of still water over the top
   /// of the particle being flooded (C = 1: the shallow-water wave speed).
@@ -72,7 +72,7 @@ struct WaterParams {
 };
 
 struct IceParams {
-  // The sheet occupies x in [0, L], y in [-B/2, B/2] (DESIGN §1).
+  // The sheet occupies x in [0, L], y in [-B/2, B/2] (docs/model.md#conventions).
   double length = 200.0;     ///< L, m
   double width = 80.0;       ///< B, m
   double thickness = 0.6;    ///< H, m
@@ -88,7 +88,8 @@ struct IceParams {
   BoundaryParams boundary;
 };
 
-/// Damping ratio from restitution, [D1]: zeta = -ln e / sqrt(pi^2 + ln^2 e).
+/// Damping ratio from restitution (docs/model.md#damping-ratio-from-restitution): zeta = -ln e /
+/// sqrt(pi^2 + ln^2 e).
 double dampingRatio(double restitution);
 
 }  // namespace icedem::ice

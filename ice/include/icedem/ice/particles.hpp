@@ -15,7 +15,7 @@ using Vec3 = Eigen::Vector3d;
 using Quat = Eigen::Quaterniond;
 
 enum ParticleFlag : std::uint8_t {
-  kBoundary = 1u << 0,  ///< held horizontally, vertical spring to rest_z (DESIGN §4)
+  kBoundary = 1u << 0,  ///< held horizontally, vertical spring to rest_z (docs/model.md#boundaries)
   kFixed = 1u << 1,  ///< fully prescribed: the integrator leaves it alone (tests, calibration rigs)
 };
 

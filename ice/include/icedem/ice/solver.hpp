@@ -1,4 +1,5 @@
-// IceSolver: the bonded-sphere level-ice model of DESIGN §2-4 (paper §2.1, [1]-[5]).
+// IceSolver: the bonded-sphere level-ice model of docs/model.md#the-ice-sheet (paper §2.1,
+// [1]-[5]).
 //
 // One time step, in this order (the simulation loop calls the phases itself so that it
 // can add the hull forces between computeBoundary and integrate; step() is the same
@@ -6,11 +7,12 @@
 //
 //   beginStep()        zero force/torque; rebuild the Verlet list if some particle moved
 //                      more than skin/2 since the last build (tangential histories kept)
-//   computeContacts()  ice-ice spring-dashpot + Coulomb, every overlapping pair     [D1]
+//   computeContacts()  ice-ice spring-dashpot + Coulomb, every overlapping pair
 //   computeBonds()     parallel bonds, incremental, turned with the bond frame (bonds.hpp)
-//   computeWater()     gravity, buoyancy [D2] + the sealed column [D3], drag [3], rotational
-//                      drag, current; advances the flooding front [D3]
-//   computeBoundary()  vertical spring + damper of the held edges              DESIGN §4
+//   computeWater()     gravity, buoyancy + the sealed column, drag [3], rotational drag,
+//                      current; advances the flooding front (docs/model.md#buoyancy,
+//                      #sealed-floating-sheet, #drag)
+//   computeBoundary()  vertical spring + damper of the held edges (docs/model.md#boundaries)
 //   (hull)             the caller adds hull forces into state().force / torque
 //   integrate(dt)      leapfrog (symplectic Euler kick-drift), see below
 //   breakBonds(t, out) failure by [1], [2]; appends BondBreak records
@@ -25,9 +27,10 @@
 // exactly, so the first step after construction has no increment. The dashpots, the
 // drag and the boundary damper use the predicted full-step velocity
 // v_n ≈ v_{n-1/2} + F_{n-1} dt/(2m) (likewise ω; dampVelocity()), which removes the
-// half-step lag of a leapfrog dashpot: the restitution of [D1] is then reproduced to
-// O(dt²) at the [5] step (a lagged dashpot misses e = 0.1 by 7 %).
-// A sphere's moment of inertia is isotropic, so there is no gyroscopic term.
+// half-step lag of a leapfrog dashpot: the restitution
+// (docs/model.md#damping-ratio-from-restitution) is then reproduced to O(dt²) at the [5] step (a
+// lagged dashpot misses e = 0.1 by 7 %). A sphere's moment of inertia is isotropic, so there is no
+// gyroscopic term.
 //
 // Parallelism and determinism: pair kernels (contacts, bonds) write per-pair results;
 // a per-particle gather over a fixed CSR (particle -> incident pairs, fixed order) sums
@@ -35,14 +38,14 @@
 // the thread count. No allocation inside the step except the rare neighbour rebuild
 // (amortised: vectors keep their capacity) and BondBreak appends past the reserve.
 //
-// Sleeping ice (optional, setSleeping(); solver.sleeping; issue 8). Like the sleeping islands of
-// Box2D/Jolt, but per particle: the intact sheet is one bonded island that is never at rest as a
-// whole while the ship breaks it, so each sphere sleeps on its own and its awake neighbours see
-// it as a fixed sphere. A sleeping particle is not integrated (v = ω = 0, x and q frozen), gets
-// no gravity/buoyancy/drag/boundary force, and its force gather is skipped; the pair kernels
-// (bonds, contacts) run only over the pairs with at least one awake end (compact lists rebuilt
-// when the awake set changes or the Verlet list is rebuilt; capacity reserved, so no per-step
-// allocation). Pairs with both ends asleep keep their state (loads, tangential history)
+// Sleeping ice (optional, setSleeping(); solver.sleeping; docs/model.md#sleeping-ice). Like the
+// sleeping islands of Box2D/Jolt, but per particle: the intact sheet is one bonded island that is
+// never at rest as a whole while the ship breaks it, so each sphere sleeps on its own and its awake
+// neighbours see it as a fixed sphere. A sleeping particle is not integrated (v = ω = 0, x and q
+// frozen), gets no gravity/buoyancy/drag/boundary force, and its force gather is skipped; the pair
+// kernels (bonds, contacts) run only over the pairs with at least one awake end (compact lists
+// rebuilt when the awake set changes or the Verlet list is rebuilt; capacity reserved, so no
+// per-step allocation). Pairs with both ends asleep keep their state (loads, tangential history)
 // frozen, which is exact because neither end moves.
 //   Fall asleep (checked every K = check_interval steps in beginStep): a particle whose speed
 //   stayed below v_s and angular speed below ω_s at every step (tested in integrate) for the
@@ -53,8 +56,8 @@
 //   force on it (the last step's, from its awake neighbour) above its own weight m g -- it
 //   would accelerate at more than g: the quasi-static loading the speed test misses -- or a
 //   new contact (the pair touches now and did not at the last contact update). (A test on
-//   the net force instead, so that a static preload does not wake, was built and measured in
-//   ce789ce/5cdfc7b and taken back: docs/performance.md.) Every K steps: a sleeping centre
+//   the net force instead, so that a static preload does not wake, was built, measured and
+//   taken back: docs/performance.md.) Every K steps: a sleeping centre
 //   inside the wake region = the hull's world AABB (setWakeRegion) grown by the wake
 //   distance. A woken particle restarts with v = ω = 0, its timer at 0.
 // Derived defaults (resolved by setSleeping; m̄, r̄ the mean particle mass and radius):
@@ -148,7 +151,7 @@ inline constexpr int kWakeReasons = 5;
 inline constexpr const char* kWakeReasonNames[kWakeReasons] = {
     "neighbour_speed", "load", "new_contact", "wake_region", "flooding"};
 
-/// The sealed floating sheet [D3] (docs/model-sealed-sheet.md): which particles have water on
+/// The sealed floating sheet (docs/model.md#sealed-floating-sheet): which particles have water on
 /// their top. Mutable state, saved by checkpoints (restoreFloodState). With
 /// water.sealed_sheet = false every particle is flooded from the start.
 struct FloodState {
@@ -212,7 +215,7 @@ class IceSolver {
   ContactState& contactState() { return contacts_; }
   const IceParams& params() const { return params_; }
   std::span<const double> cellArea() const { return cell_area_; }  ///< [N] m², plan view
-  /// [D3] flooded flags and front progress (docs/model-sealed-sheet.md).
+  /// Flooded flags and front progress (docs/model.md#sealed-floating-sheet).
   const FloodState& floodState() const { return flood_; }
   std::uint32_t floodedCount() const;
   /// Floods particle i now (tests, rigs: e.g. an edge a scene cuts open).
@@ -308,7 +311,7 @@ class IceSolver {
   /// asleep -> awake (v = ω = 0, timer 0); marks the lists dirty
   void wake(std::uint32_t i, WakeReason why);
   bool inWakeRegion(const Vec3& x) const;
-  /// [D3]: a neighbour through an intact bond is flooded and has water over its top.
+  /// Flooding: a neighbour through an intact bond is flooded and has water over its top.
   bool floodedNeighbour(std::uint32_t i) const;
 
   IceParams params_;
@@ -324,7 +327,7 @@ class IceSolver {
   std::vector<std::uint32_t> boundary_ids_;  ///< [B] particles flagged kBoundary
 
   // Derived constants (from params_).
-  double zeta_contact_ = 0.0;  ///< [D1] of contact.restitution
+  double zeta_contact_ = 0.0;  ///< damping ratio of contact.restitution
   double boundary_k_ = 0.0;    ///< N/m
   double skin_ = 0.0;          ///< m, Verlet skin
   double r_min_ = 1.0;         ///< m, the smallest radius

@@ -1,4 +1,4 @@
-// Parametric icebreaker hull (issue 4): the stand-in for the paper's Snow Dragon, whose
+// Parametric icebreaker hull: the stand-in for the paper's Snow Dragon, whose
 // lines are not public. The hull is a stack of waterlines ("rings") joined by triangle
 // strips and closed by a flat bottom and a flat deck:
 //
@@ -14,8 +14,8 @@
 //   stem and stern: straight lines in the profile, stem raked at phi from the horizontal;
 //   section: vertical sides with a circular bilge of radius bilge_radius, flat bottom.
 //
-// The result is closed and outward-wound, in the body frame of DESIGN §1 (x = 0 midship
-// of the waterline length, z = 0 at the waterline, keel at z = -draught).
+// The result is closed and outward-wound, in the body frame of docs/model.md#conventions (x = 0
+// midship of the waterline length, z = 0 at the waterline, keel at z = -draught).
 #pragma once
 
 #include "icedem/ship/mesh.hpp"

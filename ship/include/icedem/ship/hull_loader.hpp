@@ -1,4 +1,4 @@
-// Hull mesh loading and checking (DESIGN §1, §5; issue 4).
+// Hull mesh loading and checking (docs/model.md#hull, #conventions).
 //
 //   file (OBJ / STL via assimp)  --readMeshFile-->  raw TriangleMesh (file units and axes)
 //        --prepareHull-->  checked, welded, outward-wound mesh in the body frame:

@@ -1,5 +1,5 @@
 // Rigid hull surface as a closed, outward-wound triangle mesh in the body frame
-// (DESIGN §1: x forward, y port, z up, metres; origin at the hull reference point,
+// (docs/model.md#conventions: x forward, y port, z up, metres; origin at the hull reference point,
 // i.e. midship on the centreline at the waterline; the keel at z = -draught).
 #pragma once
 

@@ -153,7 +153,7 @@ class HullPanels {
 /// before x), with its sign.
 PanelFace faceOf(const Eigen::Vector3d& normal);
 
-/// "Process" pressure-area curve of one instant (docs/local-pressure.md#pressure-area): for
+/// "Process" pressure-area curve of one instant (docs/local-pressure.md#process-pressure-area): for
 /// each area A in `areas` (m^2), the largest mean normal pressure F(R) / area(R) over the
 /// rectangles R of panel cells of one face class, a x b cells with a b s^2 >= A and minimal
 /// (neither (a-1) b s^2 nor a (b-1) s^2 reaches A), whose panels cover at least A of hull

@@ -1,5 +1,5 @@
 // Hull particulars and hydrostatics from a closed body-frame mesh at a given draught
-// (DESIGN §5, §7 `hull`; issue 4). Definitions (ice-engineering convention of
+// (docs/model.md#hull-particulars, summary.json `hull`). Definitions (ice-engineering convention of
 // Lindqvist 1989, Riska et al. 1997 and the Finnish-Swedish ice class rules):
 //
 //            z                         stem angle phi: between the stem line on the
@@ -8,7 +8,8 @@
 //   WL ------+-|--------------/phi---  entrance half-angle alpha: between the waterline
 //            | |_____________/         tangent and the centreline where the waterline
 //   keel -----------------------> x    half-breadth is B/4 (B = waterline beam).
-//                                      flare psi = atan(tan phi / sin alpha) [DESIGN §5].
+//                                      flare psi = atan(tan phi / sin alpha)
+//                                      (docs/model.md#hull-particulars).
 //
 // Bow length: from the waterline stem aft to the first waterline point whose half-breadth
 // is within `kMidbodyTolerance` (relative) of the maximum half-breadth; the parallel
@@ -24,7 +25,7 @@ namespace icedem::ship {
 /// Relative tolerance on the waterline half-breadth that defines the parallel midbody.
 inline constexpr double kMidbodyTolerance = 1e-3;
 
-/// The DESIGN §7 `hull` keys plus what the simulation and the empirical formulas need.
+/// The summary.json `hull` keys plus what the simulation and the empirical formulas need.
 /// Lengths in m, in the frame of the mesh given to computeParticulars. NaN: cannot be
 /// computed for this hull (e.g. no waterline).
 struct Particulars {
