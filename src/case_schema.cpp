@@ -370,7 +370,7 @@ std::vector<Entry> buildSchema() {
       "water.flooding_speed_factor", "", 1.0, kPositive,
       "C of the flooding front speed c = C sqrt(g dz), dz the depth of still water over the top "
       "of the particle being flooded; default 1: the shallow-water wave speed (the frictionless "
-      "dry-bed dam-break front is 2 sqrt(g dz)) (docs/model-sealed-sheet.md)",
+      "dry-bed dam-break front is 2 sqrt(g dz)) (docs/model.md#flooding)",
       [](auto& c) -> auto& { return c.ice.water.flooding_speed_factor; }));
   // ---- [boundary] ----
   {

@@ -59,7 +59,7 @@ double freeboard(const IceParams& p, double r) {
 //  * at ½ f, Hertz with the foundation of the spheres' own waterplane,
 //    k_wp = ρ_w g π (2 r s - s²) / A_c (0.44 ρ_w g for Table 1's densities): below one
 //    freeboard no top is under water, the column term is zero and the sealed sheet is the unsealed
-//    sheet (docs/model-sealed-sheet.md, "Limits");
+//    sheet (docs/model.md#limits-of-the-sealed-sheet);
 //  * water.sealed_sheet = false misses Hertz (k = ρ_w g) by more than 10 % at 2 f and 4 f.
 // Printed, not asserted: 1 f and 2 f, between the two regimes (measured 1.31 and 1.15 times
 // the k = ρ_w g closed form).
