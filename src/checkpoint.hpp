@@ -2,7 +2,7 @@
 // DIR`, README.md#output-dir), enough to continue it bitwise as if it had never stopped.
 //
 // checkpoint.h5
-//   /                 attributes format (2), icedem_version, git_commit, case_toml (the resolved
+//   /                 attributes format (3), icedem_version, git_commit, case_toml (the resolved
 //                     case), case_name, time, steps, dt, last_step, tensile, shear, next_load,
 //                     next_snapshot, next_checkpoint, wall_seconds, load_rows, fracture_rows,
 //                     snapshots (the results.h5 cursor), interval_* (the open load interval)

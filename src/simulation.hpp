@@ -1,5 +1,6 @@
 // One ship-in-level-ice simulation (docs/model.md#one-time-step): builds the ice sheet, loads and
-// places the hull, runs the prescribed-speed transit and writes results.h5 and summary.json.
+// places the hull, runs the transit (prescribed or free ship motion) and writes results.h5 and
+// summary.json.
 //
 //   Simulation sim(case, options);      // builds everything; throws InputError on bad input
 //   RunOutcome outcome = sim.run();     // the time loop; DivergenceError when it diverges
