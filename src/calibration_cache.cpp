@@ -1,20 +1,24 @@
 #include "calibration_cache.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <system_error>
 
+#include "errors.hpp"
 #include "json_io.hpp"
 
 namespace icedem::app {
 
 namespace {
 
-constexpr int kFormat = 1;  ///< bump when the test procedure changes its results
+constexpr int kFormat = 2;  ///< bump when the test procedure changes its results
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -93,6 +97,7 @@ nlohmann::json calibrationJson(const ice::CalibrationResult& r, bool with_curve)
   j["effective_modulus"] = finiteOrNull(r.effective_modulus);
   j["bond_tensile_strength"] = r.bond_tensile_strength;
   j["bond_shear_strength"] = r.bond_shear_strength;
+  j["bond_young_modulus"] = r.bond_young_modulus;
   j["peak_force"] = finiteOrNull(r.peak_force);
   j["peak_displacement"] = finiteOrNull(r.peak_displacement);
   j["first_break_force"] = finiteOrNull(r.first_break_force);
@@ -115,6 +120,7 @@ ice::CalibrationResult calibrationFromJson(const nlohmann::json& j) {
   r.effective_modulus = j.at("effective_modulus").get<double>();
   r.bond_tensile_strength = j.at("bond_tensile_strength").get<double>();
   r.bond_shear_strength = j.at("bond_shear_strength").get<double>();
+  r.bond_young_modulus = j.at("bond_young_modulus").get<double>();
   r.peak_force = j.at("peak_force").get<double>();
   r.peak_displacement = j.at("peak_displacement").get<double>();
   r.first_break_force = j.at("first_break_force").get<double>();
@@ -178,19 +184,175 @@ bool storeResult(const ice::CalibrationResult& r, const ice::IceParams& p,
   return !ec;
 }
 
-IceStrengthEstimate calibratedIceStrength(const ice::IceParams& p) {
-  IceStrengthEstimate e;
-  std::optional<ice::CalibrationResult> r = cachedFlexural(p);
-  e.from_cache = r.has_value();
-  if (!r) {
-    r = ice::flexuralTest(p);
-    storeFlexural(p, *r);
+namespace {
+
+constexpr int kInverseFormat = 1;  ///< bump when the inverse's procedure changes its results
+constexpr double kInverseTolerance = 2e-3;  ///< rescale again when the verification misses more
+constexpr int kInverseMaxTests = 4;
+
+ice::SheetTargets targetsOf(const CaseConfig& c) {
+  ice::SheetTargets t;
+  t.young_modulus = c.sheet.young_modulus.value_or(ice::kUnset);
+  t.flexural_strength = c.sheet.flexural_strength.value_or(ice::kUnset);
+  return t;
+}
+
+std::filesystem::path inverseFile(const std::string& key) {
+  const std::filesystem::path dir = calibrationCacheDir();
+  if (dir.empty()) return {};
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(key)));
+  return dir / (std::string("sheet-material-") + hex + ".json");
+}
+
+nlohmann::json inverseJson(const ice::SheetInverse& v) {
+  return {{"bond_young_modulus", v.bond_young_modulus},
+          {"bond_tensile_strength", v.bond_tensile_strength},
+          {"bond_shear_strength", v.bond_shear_strength},
+          {"achieved_young_modulus", v.achieved_young_modulus},
+          {"achieved_flexural_strength", v.achieved_flexural_strength},
+          {"tests", v.tests},
+          {"reference", calibrationJson(v.reference)},
+          {"verification", calibrationJson(v.verification)}};
+}
+
+/// The cached inverse applied to p (the derived bond values written into params).
+ice::SheetInverse inverseFromJson(const nlohmann::json& j, const ice::IceParams& p,
+                                  const ice::SheetTargets& t) {
+  ice::SheetInverse v;
+  v.params = p;
+  v.bond_young_modulus = j.at("bond_young_modulus").get<double>();
+  v.bond_tensile_strength = j.at("bond_tensile_strength").get<double>();
+  v.bond_shear_strength = j.at("bond_shear_strength").get<double>();
+  v.achieved_young_modulus = j.at("achieved_young_modulus").get<double>();
+  v.achieved_flexural_strength = j.at("achieved_flexural_strength").get<double>();
+  v.tests = j.at("tests").get<int>();
+  v.reference = calibrationFromJson(j.at("reference"));
+  v.verification = calibrationFromJson(j.at("verification"));
+  if (!std::isnan(t.young_modulus)) {
+    v.params.bond.young_modulus = v.bond_young_modulus;
+    v.params.bond.normal_stiffness = ice::kUnset;
   }
-  e.flexural_strength = r->strength;
-  e.young_modulus = r->effective_modulus;
-  e.source = std::string("virtual three-point bending (icedem calibrate flexural)") +
-             (e.from_cache ? ", cached" : "");
-  return e;
+  if (!std::isnan(t.flexural_strength)) {
+    v.params.bond.tensile_strength = v.bond_tensile_strength;
+    v.params.bond.shear_strength = v.bond_shear_strength;
+  }
+  return v;
+}
+
+}  // namespace
+
+std::string sheetMaterialKey(const ice::IceParams& p, const ice::SheetTargets& t,
+                             const ice::CalibrationOptions& o) {
+  ice::IceParams q = p;  // the targets stand in for the bond values they derive
+  if (!std::isnan(t.young_modulus)) {
+    q.bond.young_modulus = t.young_modulus;
+    q.bond.normal_stiffness = ice::kUnset;
+  }
+  if (!std::isnan(t.flexural_strength)) {
+    q.bond.tensile_strength = t.flexural_strength;
+    q.bond.shear_strength = t.flexural_strength;
+  }
+  std::ostringstream os;
+  os.precision(17);
+  os << "inverse=" << kInverseFormat << " targets=" << t.young_modulus << ',' << t.flexural_strength
+     << " tolerance=" << kInverseTolerance << " max_tests=" << kInverseMaxTests << " "
+     << calibrationKey(ice::StrengthTest::Flexural, q, o);
+  return os.str();
+}
+
+SheetMaterial resolveSheetMaterial(const CaseConfig& config) {
+  SheetMaterial m;
+  m.young_modulus = config.sheet.young_modulus;
+  m.flexural_strength = config.sheet.flexural_strength;
+  m.packing = "hexagonal";
+  const ice::SheetTargets t = targetsOf(config);
+  const ice::CalibrationOptions options;  // the rig of `icedem calibrate flexural`
+  const std::string key = sheetMaterialKey(config.ice, t, options);
+  const std::filesystem::path file = inverseFile(key);
+  if (!file.empty()) {
+    std::ifstream in(file);
+    if (in) {
+      try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        if (j.at("key").get<std::string>() == key) {
+          m.inverse = inverseFromJson(j.at("result"), config.ice, t);
+          m.from_cache = true;
+          return m;
+        }
+      } catch (const std::exception&) {
+        // unreadable or foreign file: a miss
+      }
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    m.inverse =
+        ice::invertSheetMaterial(config.ice, t, options, kInverseTolerance, kInverseMaxTests);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  } catch (const ice::CalibrationDiverged& e) {
+    throw DivergenceError(std::string("ice.young_modulus / ice.flexural_strength: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(
+        std::string("deriving the bonds from ice.young_modulus / ice.flexural_strength: ") +
+        e.what());
+  }
+  m.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!file.empty()) {
+    const std::filesystem::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
+    bool ok = false;
+    {
+      std::ofstream out(tmp);
+      if (out) {
+        out << nlohmann::json{{"key", key}, {"result", inverseJson(m.inverse)}}.dump(2) << '\n';
+        ok = static_cast<bool>(out);
+      }
+    }
+    std::error_code ec;
+    if (ok) std::filesystem::rename(tmp, file, ec);
+    if (!ok || ec) std::filesystem::remove(tmp, ec);
+  }
+  storeResult(m.inverse.verification, m.inverse.params, options);
+  return m;
+}
+
+nlohmann::json sheetMaterialJson(const SheetMaterial& m) {
+  auto opt = [](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  const ice::SheetInverse& v = m.inverse;
+  return {{"young_modulus", opt(m.young_modulus)},
+          {"flexural_strength", opt(m.flexural_strength)},
+          {"achieved_young_modulus", finiteOrNull(v.achieved_young_modulus)},
+          {"achieved_flexural_strength", finiteOrNull(v.achieved_flexural_strength)},
+          {"bond_young_modulus", finiteOrNull(v.bond_young_modulus)},
+          {"bond_tensile_strength", finiteOrNull(v.bond_tensile_strength)},
+          {"bond_shear_strength", finiteOrNull(v.bond_shear_strength)},
+          {"packing", m.packing},
+          {"tests", v.tests}};
+}
+
+std::vector<std::string> sheetMaterialLines(const SheetMaterial& m) {
+  const ice::SheetInverse& v = m.inverse;
+  const auto& g = v.verification.geometry;
+  std::vector<std::string> out;
+  auto target = [](const std::optional<double>& x, double scale, const char* unit) {
+    return x ? fmt::format("target {:.4g} {}", *x / scale, unit) : std::string("no target");
+  };
+  out.push_back(fmt::format(
+      "sheet: E = {:.5g} GPa ({}), sigma_f = {:.5g} MPa ({}), from the virtual three-point "
+      "bending test (span {:.3g} m, {} spheres; {} test{}{})",
+      v.achieved_young_modulus / 1e9, target(m.young_modulus, 1e9, "GPa"),
+      v.achieved_flexural_strength / 1e6, target(m.flexural_strength, 1e6, "MPa"), g.span,
+      g.particles, v.tests, v.tests == 1 ? "" : "s",
+      m.from_cache ? ", cached" : fmt::format(", {:.2f} s", m.wall_seconds)));
+  out.push_back(fmt::format(
+      "bonds: ice.bond.young_modulus = {:.6g} Pa{}, ice.bond.tensile_strength = {:.6g} Pa, "
+      "ice.bond.shear_strength = {:.6g} Pa{}",
+      v.bond_young_modulus, m.young_modulus ? " (derived)" : "", v.bond_tensile_strength,
+      v.bond_shear_strength, m.flexural_strength ? " (derived)" : ""));
+  return out;
 }
 
 }  // namespace icedem::app

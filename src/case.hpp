@@ -70,23 +70,39 @@ struct SolverConfig {
   double wake_distance = ice::kUnset;  ///< solver.wake_distance, m; NaN: derived
 };
 
-/// Ice strength for the empirical resistance formulas (summary.json "empirical"); unset: the
-/// case ice's own values from the virtual tests (docs/model.md#empirical-formulas).
-struct EmpiricalConfig {
-  std::optional<double> flexural_strength;  ///< ice.flexural_strength, Pa
-  std::optional<double> young_modulus;      ///< ice.young_modulus, Pa
+/// ice.young_modulus default, Pa: a mid-range effective modulus of first-year sea ice
+/// (docs/case-reference.md "The sheet's modulus and strength").
+inline constexpr double kDefaultSheetModulus = 3.0e9;
+
+/// The sheet's modulus and strength (docs/model.md#sheet-modulus-and-strength,
+/// docs/case-reference.md "The sheet's modulus and strength"): the targets of the virtual bending
+/// test from which the bond modulus and, when σ_f is given, the bond strengths are derived
+/// (calibration_cache.hpp resolveSheetMaterial).
+struct SheetConfig {
+  /// ice.young_modulus, E, Pa; unset when ice.bond.young_modulus or .normal_stiffness is given.
+  std::optional<double> young_modulus = kDefaultSheetModulus;
+  /// ice.flexural_strength, σ_f, Pa; unset: the bond strengths as given.
+  std::optional<double> flexural_strength;
 };
 
+/// IceParams as a case file without ice keys resolves it: Table 1, with the bond modulus left
+/// to be derived from SheetConfig::young_modulus (unset, NaN).
+inline ice::IceParams caseIceDefaults() {
+  ice::IceParams p;
+  p.bond.young_modulus = ice::kUnset;
+  return p;
+}
+
 struct CaseConfig {
-  std::string name;              ///< case file stem (default output dir runs/<name>)
-  std::filesystem::path source;  ///< the case file, absolute
-  ice::IceParams ice;            ///< ice.*, water.*, boundary.*
+  std::string name;                        ///< case file stem (default output dir runs/<name>)
+  std::filesystem::path source;            ///< the case file, absolute
+  ice::IceParams ice = caseIceDefaults();  ///< ice.*, water.*, boundary.*
   ShipConfig ship;
   TimeConfig time;
   OutputConfig output;
   AnalysisConfig analysis;
   SolverConfig solver;
-  EmpiricalConfig empirical;
+  SheetConfig sheet;
   std::string resolved_toml;  ///< the fully resolved case, every key, as TOML text
 };
 

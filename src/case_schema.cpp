@@ -27,6 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// ice.bond.tensile_strength / shear_strength default, Pa: Table 1's maximum bonding strength.
+constexpr double kTable1BondStrength = 1.2e6;
 
 /// A key's value; monostate = unset (only for optional keys).
 using Value =
@@ -262,14 +264,26 @@ std::vector<Entry> buildSchema() {
       "ice.gravity", "m/s^2", 9.81, kNonNegative,
       "gravitational acceleration g, downward; 0 switches gravity off",
       [](auto& c) -> auto& { return c.ice.gravity; }));
+  // The sheet's modulus and strength: targets of the virtual bending test from which the bond
+  // parameters are derived (applySheetDefaults below, docs/case-reference.md).
+  {
+    Entry e = optReal(
+        "ice.young_modulus", "Pa", "", kPositive,
+        "the sheet's elastic modulus E; the bond modulus is derived from it by the case's own "
+        "virtual three-point bending test (docs/calibration.md)",
+        [](auto& c) -> auto& { return c.sheet.young_modulus; });
+    e.key.default_text = fmt::format(
+        "{} (first-year sea ice, see below); unset when ice.bond.young_modulus or "
+        "ice.bond.normal_stiffness is given",
+        formatReal(kDefaultSheetModulus));
+    s.push_back(std::move(e));
+  }
   s.push_back(optReal(
-      "ice.flexural_strength", "Pa", "the case ice's, from the virtual flexural test", kPositive,
-      "sigma_f used by the empirical resistance formulas",
-      [](auto& c) -> auto& { return c.empirical.flexural_strength; }));
-  s.push_back(optReal(
-      "ice.young_modulus", "Pa", "the case ice's, from the virtual flexural test", kPositive,
-      "E of the ice used by the empirical resistance formulas",
-      [](auto& c) -> auto& { return c.empirical.young_modulus; }));
+      "ice.flexural_strength", "Pa", "the bond strengths as given (Table 1: 1.2e6 Pa each)",
+      kPositive,
+      "the sheet's flexural strength sigma_f; when set, the bond strengths sigma_t = tau_s are "
+      "derived from it by the virtual bending test (docs/calibration.md)",
+      [](auto& c) -> auto& { return c.sheet.flexural_strength; }));
   // ---- [ice.contact] ----
   s.push_back(real(
       "ice.contact.normal_stiffness", "N/m", 3.8e7, kPositive,
@@ -289,22 +303,32 @@ std::vector<Entry> buildSchema() {
           table1("e_pp") + ")",
       [](auto& c) -> auto& { return c.ice.contact.restitution; }));
   // ---- [ice.bond] ----
-  s.push_back(real(
-      "ice.bond.tensile_strength", "Pa", 1.2e6, kPositive,
-      "bond tensile strength sigma_t, eq. [1] (" + table1("sigma_max") + ")",
-      [](auto& c) -> auto& { return c.ice.bond.tensile_strength; }));
-  s.push_back(real(
-      "ice.bond.shear_strength", "Pa", 1.2e6, kPositive,
-      "bond shear strength tau_s, eq. [2] (" + table1("sigma_max") + ")",
-      [](auto& c) -> auto& { return c.ice.bond.shear_strength; }));
-  s.push_back(real(
-      "ice.bond.young_modulus", "Pa", 6.26e8, kPositive,
-      "bond modulus E_b: k_n per area = E_b / (r_i + r_j) (docs/model.md#parallel-bonds; from "
-      "Table 1's dt)",
+  {
+    const std::string dflt = formatReal(kTable1BondStrength) + " (" + table1("sigma_max") +
+                             "); unset (derived) when ice.flexural_strength is given";
+    Entry e = nanReal(
+        "ice.bond.tensile_strength", "Pa", "", kPositive,
+        "bond tensile strength sigma_t, eq. [1]; not with ice.flexural_strength",
+        [](auto& c) -> auto& { return c.ice.bond.tensile_strength; });
+    e.key.default_text = dflt;
+    s.push_back(std::move(e));
+    e = nanReal(
+        "ice.bond.shear_strength", "Pa", "", kPositive,
+        "bond shear strength tau_s, eq. [2]; not with ice.flexural_strength",
+        [](auto& c) -> auto& { return c.ice.bond.shear_strength; });
+    e.key.default_text = dflt;
+    s.push_back(std::move(e));
+  }
+  s.push_back(nanReal(
+      "ice.bond.young_modulus", "Pa", "derived from ice.young_modulus (virtual bending test)",
+      kPositive,
+      "bond modulus E_b: k_n per area = E_b / (r_i + r_j); not with ice.young_modulus (the "
+      "paper's Table 1 dt corresponds to 6.26e8, a sheet of E = 0.46 GPa)",
       [](auto& c) -> auto& { return c.ice.bond.young_modulus; }));
   s.push_back(nanReal(
       "ice.bond.normal_stiffness", "N/m", "from ice.bond.young_modulus", kPositive,
-      "bond normal stiffness k_n * A; when set it replaces young_modulus",
+      "bond normal stiffness k_n * A, instead of ice.bond.young_modulus; not with "
+      "ice.young_modulus",
       [](auto& c) -> auto& { return c.ice.bond.normal_stiffness; }));
   s.push_back(real(
       "ice.bond.stiffness_ratio", "", 2.0, kPositive, "bond k_n / k_s",
@@ -889,6 +913,7 @@ class Resolver {
         e.set(c, findEntry(e.derived_from)->get(c));
       }
     }
+    applySheetDefaults(c, given);
     crossCheck(c, given);
     if (!errors_.empty()) {
       std::string msg;
@@ -1154,6 +1179,42 @@ class Resolver {
     return it == given.end() ? file_ + ": " + key + " (default)" : it->second.where + ": " + key;
   }
 
+  /// The sheet's modulus and strength against the bond keys (docs/case-reference.md "The
+  /// sheet's modulus and strength"): a material key derives the matching bond values, so the
+  /// two are never given together; the material default (E = 3 GPa) applies only when no bond
+  /// modulus key is given, and Table 1's bond strengths only when no σ_f is.
+  void applySheetDefaults(CaseConfig& c, const std::map<std::string, Given>& given) {
+    auto conflict = [&](const char* material, const char* bond) {
+      if (!given.contains(material) || !given.contains(bond)) return;
+      errors_.push_back(fmt::format(
+          "{} and {}: both set, but {} derives {} from the case's own virtual bending test "
+          "(docs/calibration.md): give one of them",
+          given.at(material).where + ": " + material, given.at(bond).where + ": " + bond, material,
+          bond));
+    };
+    conflict("ice.young_modulus", "ice.bond.young_modulus");
+    conflict("ice.young_modulus", "ice.bond.normal_stiffness");
+    conflict("ice.flexural_strength", "ice.bond.tensile_strength");
+    conflict("ice.flexural_strength", "ice.bond.shear_strength");
+    if (given.contains("ice.bond.young_modulus") && given.contains("ice.bond.normal_stiffness")) {
+      errors_.push_back(fmt::format(
+          "{} and {}: both set; the bond's normal stiffness is either a modulus or a spring: "
+          "give one of them",
+          given.at("ice.bond.young_modulus").where + ": ice.bond.young_modulus",
+          given.at("ice.bond.normal_stiffness").where + ": ice.bond.normal_stiffness"));
+    }
+    const bool bond_modulus =
+        given.contains("ice.bond.young_modulus") || given.contains("ice.bond.normal_stiffness");
+    if (!given.contains("ice.young_modulus") && !bond_modulus)
+      c.sheet.young_modulus = kDefaultSheetModulus;
+    if (!given.contains("ice.flexural_strength")) {
+      if (!given.contains("ice.bond.tensile_strength"))
+        c.ice.bond.tensile_strength = kTable1BondStrength;
+      if (!given.contains("ice.bond.shear_strength"))
+        c.ice.bond.shear_strength = kTable1BondStrength;
+    }
+  }
+
   void crossCheck(const CaseConfig& c, const std::map<std::string, Given>& given) {
     if (!errors_.empty()) return;  // values may be defaults standing in for invalid ones
     const auto axis = [](const std::string& a) { return a.back(); };
@@ -1382,6 +1443,39 @@ case.toml:4:13: ice.thickness = -0.6: out of range, expected number > 0 (m)
 ```
 
 Optional keys marked "unset" have no value unless given; the text says what is used instead.
+
+## The sheet's modulus and strength
+
+`ice.young_modulus` (E) and `ice.flexural_strength` (sigma_f) describe the sheet; the bond
+parameters that give them are derived from the case's own virtual three-point bending test
+(docs/calibration.md, "The modulus and strength inverse"): one test at a reference, a rescale
+(E is proportional to the bond modulus, sigma_f to the bond strength), and a second test with
+the derived bonds whose result is reported as the achieved values (`icedem check`, the run log,
+summary.json `ice`). The result is cached. Every run, `icedem check` and `icedem calibrate`
+use the derived bonds.
+
+- Nothing set: E = 3e9 Pa and the bond strengths of Table 1 (1.2e6 Pa each; sigma_f follows
+  from them, 1.09 MPa for the Table 1 lattice). 3 GPa is a mid-range effective modulus of
+  first-year sea ice, after the review Timco & Weeks (2010), "A review of the
+  engineering properties of sea ice", Cold Reg. Sci. Technol. 60(2):107-129 (see
+  docs/calibration.md for what of it could be checked here).
+- `ice.young_modulus` set: the bond modulus is derived from it.
+- `ice.bond.young_modulus` or `ice.bond.normal_stiffness` set (and `ice.young_modulus` not):
+  that bond value is used as given and the 3 GPa default is NOT applied (`ice.young_modulus`
+  resolves to unset); the achieved E is still measured and reported. This is how the earlier
+  model is run: `--set ice.bond.young_modulus=6.26e8` (the bond that reproduces the paper's
+  Table 1 time step, a sheet of E = 0.46 GPa).
+- `ice.flexural_strength` set: sigma_t = tau_s are derived from it; not set: the bond strengths
+  are used as given.
+- A material key together with its bond key (`ice.young_modulus` with `ice.bond.young_modulus`
+  or `ice.bond.normal_stiffness`; `ice.flexural_strength` with `ice.bond.tensile_strength` or
+  `ice.bond.shear_strength`), from the file or `--set`, is an input error (exit 2) naming both
+  keys: give one of them. So a case file that sets `ice.young_modulus` cannot be compared
+  against a bond modulus with `--set`; leave the default in such a file instead.
+
+The time step follows the bonds: with E = 3 GPa the bond spring sets dt = 18.3 us for the
+Table 1 sheet (the earlier bond of 6.26e8 Pa gave the paper's 47 us). `icedem run` and
+`icedem check` print dt and the spring that sets it.
 )";
   std::string top;
   for (const Entry& e : schema()) {

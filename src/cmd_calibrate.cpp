@@ -1,8 +1,10 @@
 // `icedem calibrate flexural|compressive CASE.toml [--set K=V]... [--no-cache] [--curve]`
 // (docs/calibration.md): virtual strength tests of the case's own ice lattice (ice/calibrate.hpp).
-// Prints the bond strength used, the specimen and rig, and the result; --json keys
-// flexural_strength | compressive_strength (Pa), effective_modulus (Pa),
-// bond_tensile_strength (Pa), geometry {...} (calibration_cache.hpp calibrationJson).
+// The case's bonds are those every run uses: derived from the sheet's ice.young_modulus /
+// ice.flexural_strength (calibration_cache.hpp resolveSheetMaterial). Prints the bonds used,
+// the specimen and rig, and the result; --json keys flexural_strength | compressive_strength
+// (Pa), effective_modulus (Pa), bond_tensile_strength (Pa), bond_young_modulus (Pa),
+// geometry {...} (calibration_cache.hpp calibrationJson).
 // Results go to the calibration cache (which `icedem run` reads for summary.json).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -38,8 +40,10 @@ struct CalibrateArgs {
 void printText(const ice::CalibrationResult& r, bool cached, double wall) {
   const auto& g = r.geometry;
   const bool flex = r.test == ice::StrengthTest::Flexural;
-  std::cout << fmt::format("bond strength used: tensile {:.4g} MPa, shear {:.4g} MPa\n",
-                           r.bond_tensile_strength / 1e6, r.bond_shear_strength / 1e6);
+  std::cout << fmt::format(
+      "bonds used: modulus E_b {:.4g} GPa, tensile strength {:.4g} MPa, shear strength {:.4g} "
+      "MPa\n",
+      r.bond_young_modulus / 1e9, r.bond_tensile_strength / 1e6, r.bond_shear_strength / 1e6);
   if (flex) {
     std::cout << fmt::format(
         "specimen: three-point bending, span L = {:.4g} m, width b = {:.4g} m ({} rows), "
@@ -103,7 +107,11 @@ void registerCalibrateCommand(CLI::App& app, GlobalOptions& globals) {
       "contact laws) with water, gravity and held edges off. sigma_f = 3 F L / (2 b h^2), "
       "sigma_c = F / (b h). See docs/calibration.md.\n");
   cmd->callback([args, &globals] {
-    const CaseConfig config = loadCase(args->case_file, args->overrides);
+    CaseConfig config = loadCase(args->case_file, args->overrides);
+    // The case's ice as every run builds it: the bonds derived from the sheet's
+    // ice.young_modulus / ice.flexural_strength (calibration_cache.hpp).
+    const SheetMaterial material = resolveSheetMaterial(config);
+    config.ice = material.inverse.params;
     const ice::StrengthTest test =
         args->test == "flexural" ? ice::StrengthTest::Flexural : ice::StrengthTest::Compressive;
     ice::CalibrationOptions options;

@@ -1,6 +1,7 @@
 #include "run_summary.hpp"
 
-#include "calibration_cache.hpp"
+#include <cmath>
+
 #include "empirical.hpp"
 #include "json_io.hpp"
 
@@ -21,36 +22,8 @@ nlohmann::json floeSummaryJson(const ice::FloeStats& floes, std::span<const std:
           {"sizes_histogram", hist}};
 }
 
-IceStrength empiricalIceStrength(const CaseConfig& config) {
-  IceStrength s;
-  s.flexural_strength = config.empirical.flexural_strength;
-  s.young_modulus = config.empirical.young_modulus;
-  if (s.flexural_strength && s.young_modulus) {
-    s.source = "case (ice.flexural_strength, ice.young_modulus)";
-    return s;
-  }
-  // The same ice as the DEM run: the virtual three-point bending test of the case's lattice
-  // (docs/model.md#empirical-formulas), cached by the hash of the ice parameters.
-  try {
-    const IceStrengthEstimate e = calibratedIceStrength(config.ice);
-    std::string from;
-    if (!s.flexural_strength) {
-      s.flexural_strength = e.flexural_strength;
-      from += "flexural_strength";
-    }
-    if (!s.young_modulus) {
-      s.young_modulus = e.young_modulus;
-      from += from.empty() ? "young_modulus" : " and young_modulus";
-    }
-    s.source = from + " from " + e.source;
-  } catch (const std::exception& ex) {
-    s.source = std::string("virtual flexural test failed: ") + ex.what();
-  }
-  return s;
-}
-
-nlohmann::json empiricalJson(const CaseConfig& config, const ship::Particulars& p,
-                             nlohmann::json& notes) {
+nlohmann::json empiricalJson(const CaseConfig& config, const SheetMaterial& sheet,
+                             const ship::Particulars& p, nlohmann::json& notes) {
   EmpiricalHull hull;
   hull.length_waterline = p.length_waterline;
   hull.beam = p.beam_waterline;
@@ -61,23 +34,29 @@ nlohmann::json empiricalJson(const CaseConfig& config, const ship::Particulars& 
   hull.entrance_angle_deg = p.entrance_angle_deg;
   hull.flare_angle_deg = p.flare_angle_deg;
 
-  const IceStrength strength = empiricalIceStrength(config);
+  // The same ice as the DEM run: E and σ_f of the virtual three-point bending test with the
+  // run's bonds (the verification test of the inverse, docs/model.md#outputs).
+  const double sigma_f = sheet.inverse.achieved_flexural_strength;
+  const double young = sheet.inverse.achieved_young_modulus;
+  const bool known = std::isfinite(sigma_f) && sigma_f > 0.0 && std::isfinite(young) && young > 0.0;
   EmpiricalIce ice;
   ice.thickness = config.ice.thickness;
   ice.density = config.ice.density;
   ice.friction = config.ship.contact.friction;
-  ice.flexural_strength = strength.flexural_strength.value_or(0.0);
-  ice.young_modulus = strength.young_modulus.value_or(0.0);
+  ice.flexural_strength = known ? sigma_f : 0.0;
+  ice.young_modulus = known ? young : 0.0;
 
+  nlohmann::json out;
+  out["flexural_strength"] = known ? nlohmann::json(sigma_f) : nlohmann::json(nullptr);
+  out["young_modulus"] = known ? nlohmann::json(young) : nlohmann::json(nullptr);
+  out["strength_source"] =
+      "the sheet's E and sigma_f from the virtual three-point bending test of the run's bonds "
+      "(summary.json ice: achieved_young_modulus, achieved_flexural_strength)";
   auto optionalJson = [](const std::optional<double>& v) -> nlohmann::json {
     return v ? finiteOrNull(*v) : nlohmann::json(nullptr);
   };
-  nlohmann::json out;
-  out["flexural_strength"] = optionalJson(strength.flexural_strength);
-  out["young_modulus"] = optionalJson(strength.young_modulus);
-  out["strength_source"] = strength.source;
 
-  if (strength.flexural_strength && strength.young_modulus) {
+  if (known) {
     const EmpiricalResult l =
         lindqvist(hull, ice, config.ship.speed, config.ice.water.density, config.ice.gravity);
     out["lindqvist"] = optionalJson(l.total);
@@ -88,9 +67,8 @@ nlohmann::json empiricalJson(const CaseConfig& config, const ship::Particulars& 
   } else {
     out["lindqvist"] = nullptr;
     notes.push_back(
-        "lindqvist: needs the ice's flexural strength and Young's modulus; set "
-        "ice.flexural_strength and ice.young_modulus (icedem calibrate flexural gives them "
-        "for the case's ice)");
+        "lindqvist: needs the sheet's flexural strength and Young's modulus, which the virtual "
+        "bending test did not give");
   }
   const EmpiricalResult r = riska(hull, ice, config.ship.speed);
   out["riska"] = optionalJson(r.total);

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "calibration_cache.hpp"
 #include "case.hpp"
 #include "icedem/ice/floes.hpp"
 #include "icedem/ship/particulars.hpp"
@@ -14,19 +15,11 @@ namespace icedem::app {
 /// sheet excluded, ice/floes.hpp), plus `particles` in broken floes.
 nlohmann::json floeSummaryJson(const ice::FloeStats& floes, std::span<const std::uint8_t> flags);
 
-/// Flexural strength and Young's modulus of the case's ice for the empirical formulas:
-/// ice.flexural_strength / ice.young_modulus when set, else from the virtual tests when
-/// available. `source` says which; empty optionals when neither is available.
-struct IceStrength {
-  std::optional<double> flexural_strength;  ///< Pa
-  std::optional<double> young_modulus;      ///< Pa
-  std::string source;
-};
-IceStrength empiricalIceStrength(const CaseConfig& config);
-
-/// `empirical`: {lindqvist, riska, flexural_strength, young_modulus} in N and Pa; null
-/// with a reason appended to `notes` when a value cannot be computed.
-nlohmann::json empiricalJson(const CaseConfig& config, const ship::Particulars& hull,
-                             nlohmann::json& notes);
+/// `empirical`: {lindqvist, riska, flexural_strength, young_modulus, strength_source} in N and
+/// Pa, with the sheet's E and σ_f as the virtual bending test achieved them (the same ice as
+/// the DEM run, `sheet`); null with a reason appended to `notes` when a value cannot be
+/// computed.
+nlohmann::json empiricalJson(const CaseConfig& config, const SheetMaterial& sheet,
+                             const ship::Particulars& hull, nlohmann::json& notes);
 
 }  // namespace icedem::app

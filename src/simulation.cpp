@@ -10,6 +10,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "calibration_cache.hpp"
 #include "checkpoint.hpp"
 #include "errors.hpp"
 #include "hull_json.hpp"
@@ -73,17 +74,36 @@ ship::LoadedHull loadCaseHull(const CaseConfig& c) {
   return hull;
 }
 
-/// Hull particulars; throws InputError when the waterline beam does not fit in the ice field.
+/// Hull particulars; throws InputError when the waterline beam does not fit in the ice field
+/// while a side edge of the field is held (a hull wider than a free-sided field is a 2-D test,
+/// a ramp or a tank, and allowed).
 ship::Particulars checkedParticulars(const CaseConfig& c, const ship::LoadedHull& hull) {
   const ship::Particulars p =
       ship::computeParticulars(hull.mesh, c.ship.draught, c.ice.water.density);
+  const auto& edges = c.ice.boundary.edges;
+  const bool side_held = std::find(edges.begin(), edges.end(), ice::Edge::Port) != edges.end() ||
+                         std::find(edges.begin(), edges.end(), ice::Edge::Starboard) != edges.end();
   if (p.beam_waterline >= c.ice.width) {
-    throw InputError(fmt::format(
-        "ship beam at the waterline ({:.2f} m, {}) is not smaller than the ice field width "
-        "ice.width = {:.2f} m: widen the field or use a smaller hull",
-        p.beam_waterline, c.ship.mesh.string(), c.ice.width));
+    if (side_held) {
+      throw InputError(fmt::format(
+          "ship beam at the waterline ({:.2f} m, {}) is not smaller than the ice field width "
+          "ice.width = {:.2f} m: widen the field or use a smaller hull (or free both side edges, "
+          "boundary.edges without \"port\" and \"starboard\", for a 2-D test)",
+          p.beam_waterline, c.ship.mesh.string(), c.ice.width));
+    }
+    spdlog::info(
+        "ship beam at the waterline ({:.2f} m) spans the whole ice field width ({:.2f} m) with "
+        "both side edges free: a 2-D test",
+        p.beam_waterline, c.ice.width);
   }
   return p;
+}
+
+/// The derived bond parameters of the case (calibration_cache.hpp), logged.
+SheetMaterial caseSheetMaterial(const CaseConfig& c) {
+  SheetMaterial m = resolveSheetMaterial(c);
+  for (const std::string& line : sheetMaterialLines(m)) spdlog::info("{}", line);
+  return m;
 }
 
 /// The output directory (default runs/<case name>), created before the sheet is generated so
@@ -130,6 +150,38 @@ ice::Aabb worldBox(const Vector3d& lo, const Vector3d& hi, const ship::Pose& pos
   return box;
 }
 
+}  // namespace
+
+CaseTimeStep caseTimeStep(const CaseConfig& c, const ice::IceSolver& ice) {
+  // Time step [4], [5]: the stiffest spring in play, including the hull contact.
+  const auto limit = ice.stableTimeStep(c.time.step_fraction);
+  CaseTimeStep out;
+  out.limit = limit.dt;
+  out.spring = limit.spring;
+  const double hull_k = c.ship.contact.normal_stiffness;
+  if (hull_k > limit.stiffness) {
+    const double m = *std::min_element(ice.particles().mass.begin(), ice.particles().mass.end());
+    const double zeta = ice::dampingRatio(c.ice.contact.restitution);
+    const double t_bc = M_PI / std::sqrt(2.0 * hull_k / m * (1.0 - zeta * zeta));
+    out.limit = t_bc * c.time.step_fraction;
+    out.spring = "hull contact normal (ship.contact.normal_stiffness)";
+  }
+  out.dt = out.limit;
+  if (c.time.step) {
+    if (*c.time.step > out.limit && !c.time.allow_unstable) {
+      throw InputError(fmt::format(
+          "time.step = {:.6g} s is above the stability limit {:.6g} s of [4], [5] (set by the {} "
+          "spring): lower time.step, or set time.allow_unstable = true to run anyway",
+          *c.time.step, out.limit, out.spring));
+    }
+    out.dt = *c.time.step;
+    out.fixed = true;
+  }
+  return out;
+}
+
+namespace {
+
 int resolveThreads(int requested, int from_case) {
   int n = requested > 0 ? requested : from_case;
   return n > 0 ? n : omp_get_max_threads();
@@ -146,6 +198,7 @@ struct Simulation::Impl {
   ship::LoadedHull hull;
   ship::Particulars particulars;
   std::filesystem::path dir;
+  SheetMaterial material;  ///< the bonds derived from ice.young_modulus / flexural_strength
 
   ice::IceSolver ice;
   std::unique_ptr<coupling::HullIceCoupling> coupling;
@@ -153,6 +206,7 @@ struct Simulation::Impl {
   bool free_ship = false;
 
   double dt = 0.0;
+  std::string time_step_spring;  ///< the spring that sets the step limit
   double time = 0.0;
   long steps = 0;
   double start_x = 0.0;      ///< x of the hull reference point at t = 0
@@ -195,7 +249,9 @@ struct Simulation::Impl {
         hull(loadCaseHull(c)),
         particulars(checkedParticulars(c, hull)),
         dir(createOutputDir(c, o)),
-        ice(c.ice) {
+        material(caseSheetMaterial(c)),
+        ice(material.inverse.params) {
+    config.ice = material.inverse.params;  // the bonds in use, for everything below
     omp_set_num_threads(threads);
     ice.setThreads(threads);
     if (c.solver.sleeping) {
@@ -218,30 +274,14 @@ struct Simulation::Impl {
       hull_hi = hull_hi.cwiseMax(v);
     }
 
-    // Time step [4], [5]: the stiffest spring in play, including the hull contact.
-    auto limit = ice.stableTimeStep(c.time.step_fraction);
-    dt = limit.dt;
-    std::string spring = limit.spring;
-    const double hull_k = c.ship.contact.normal_stiffness;
-    if (hull_k > limit.stiffness) {
-      const double m = *std::min_element(ice.particles().mass.begin(), ice.particles().mass.end());
-      const double zeta = ice::dampingRatio(c.ice.contact.restitution);
-      const double t_bc = M_PI / std::sqrt(2.0 * hull_k / m * (1.0 - zeta * zeta));
-      dt = t_bc * c.time.step_fraction;
-      spring = "hull contact normal (ship.contact.normal_stiffness)";
-    }
-    if (c.time.step) {
-      if (*c.time.step > dt && !c.time.allow_unstable) {
-        throw InputError(fmt::format(
-            "time.step = {:.6g} s is above the stability limit {:.6g} s of [4], [5] (set by the {} "
-            "spring): lower time.step, or set time.allow_unstable = true to run anyway",
-            *c.time.step, dt, spring));
-      }
-      dt = *c.time.step;
-    }
+    const CaseTimeStep step = caseTimeStep(config, ice);
+    dt = step.dt;
     spdlog::info(
-        "time step {:.4g} us (limit set by the {} spring), {} particles, {} bonds, {} threads",
-        dt * 1e6, spring, ice.particles().size(), ice.bondModel().pairs.size(), threads);
+        "time step {:.4g} us{} (limit {:.4g} us set by the {} spring), {} particles, {} bonds, "
+        "{} threads",
+        dt * 1e6, step.fixed ? " (time.step)" : "", step.limit * 1e6, step.spring,
+        ice.particles().size(), ice.bondModel().pairs.size(), threads);
+    time_step_spring = step.spring;
 
     coupling = std::make_unique<coupling::HullIceCoupling>(
         hull.mesh, c.ship.contact,
@@ -718,6 +758,7 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
   out["particles"] = ice.particles().size();
   out["bonds"] = ice.bondModel().pairs.size();
   out["time_step"] = dt;
+  out["time_step_spring"] = time_step_spring;
   out["steps"] = steps;
   out["simulated_time"] = time;
   out["wall_seconds"] = wall;
@@ -787,7 +828,8 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
   out["floes"] = floeSummaryJson(floes, ice.particles().flags);
 
   out["panels"] = panel_stats.json(notes);
-  out["empirical"] = empiricalJson(config, particulars, notes);
+  out["ice"] = sheetMaterialJson(material);
+  out["empirical"] = empiricalJson(config, material, particulars, notes);
   out["hull"] = hullJson(particulars);
   out["notes"] = notes;
   return out;

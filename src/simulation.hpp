@@ -14,9 +14,14 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "case.hpp"
+
+namespace icedem::ice {
+class IceSolver;
+}
 
 namespace icedem::app {
 
@@ -38,6 +43,18 @@ struct RunOptions {
   /// case exercises every thread.
   std::int64_t parallel_threshold = -1;
 };
+
+/// The run's time step (docs/model.md#time-step, eqs. [4], [5]): the stiffest spring in play
+/// (ice contact, bonds, held-edge springs, hull contact) with the smallest sphere mass, or
+/// time.step when the case sets one.
+struct CaseTimeStep {
+  double dt = 0.0;     ///< s, the step the run takes
+  double limit = 0.0;  ///< s, step_fraction · T_bc of the stiffest spring
+  std::string spring;  ///< the spring that sets the limit, e.g. "bond normal"
+  bool fixed = false;  ///< time.step given
+};
+/// Throws InputError when time.step is above the limit without time.allow_unstable.
+CaseTimeStep caseTimeStep(const CaseConfig& config, const ice::IceSolver& ice);
 
 struct RunOutcome {
   bool complete = false;   ///< false: stopped early (signal) — summary marked incomplete

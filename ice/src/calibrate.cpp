@@ -218,6 +218,7 @@ CalibrationResult flexuralTest(const IceParams& p, const CalibrationOptions& o) 
   res.test = StrengthTest::Flexural;
   res.bond_tensile_strength = p.bond.tensile_strength;
   res.bond_shear_strength = p.bond.shear_strength;
+  res.bond_young_modulus = bondModulus(p);
   auto& g = res.geometry;
   g = {span,
        b,
@@ -370,6 +371,7 @@ CalibrationResult compressiveTest(const IceParams& p, const CalibrationOptions& 
   res.test = StrengthTest::Compressive;
   res.bond_tensile_strength = p.bond.tensile_strength;
   res.bond_shear_strength = p.bond.shear_strength;
+  res.bond_young_modulus = bondModulus(p);
   auto& g = res.geometry;
   g = {length,
        b,

@@ -22,6 +22,7 @@ double dampingRatio(double restitution) {
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace icedem::ice {
 
@@ -96,8 +97,20 @@ void validate(const IceParams& p) {
     fail("ice.contact.friction", p.contact.friction, "", "must be >= 0");
   if (!(p.contact.restitution > 0.0 && p.contact.restitution <= 1.0))
     fail("ice.contact.restitution", p.contact.restitution, "", "must be in (0, 1]");
+  // NaN bond values are the case file's "derived from the sheet's ice.young_modulus /
+  // ice.flexural_strength" (sheet_material.hpp): they must be derived before the ice is built.
+  for (const auto& [key, v] : {std::pair{"ice.bond.tensile_strength", p.bond.tensile_strength},
+                               std::pair{"ice.bond.shear_strength", p.bond.shear_strength}})
+    if (std::isnan(v))
+      throw std::invalid_argument(std::string(key) +
+                                  " is unset: give it, or derive it from the sheet's "
+                                  "ice.flexural_strength (invertSheetMaterial)");
   positive("ice.bond.tensile_strength", p.bond.tensile_strength, "Pa");
   positive("ice.bond.shear_strength", p.bond.shear_strength, "Pa");
+  if (std::isnan(p.bond.normal_stiffness) && std::isnan(p.bond.young_modulus))
+    throw std::invalid_argument(
+        "ice.bond.young_modulus is unset: give it (or ice.bond.normal_stiffness), or derive it "
+        "from the sheet's ice.young_modulus (invertSheetMaterial)");
   if (std::isnan(p.bond.normal_stiffness))
     positive("ice.bond.young_modulus", p.bond.young_modulus, "Pa");
   else

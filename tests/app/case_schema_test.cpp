@@ -41,10 +41,11 @@ TEST(CaseDefaults, EqualPaperTable1) {
   EXPECT_EQ(c.ship.contact.restitution, 0.3);        // e_wp
   EXPECT_EQ(c.ship.speed, 1.028);                    // V_ship
   // Paper text and docs/model.md.
-  EXPECT_EQ(c.ice.water.drag_coefficient, 0.15);  // C_d of [3]
-  EXPECT_EQ(c.ship.draught, 9.0);                 // Snow Dragon draught
-  EXPECT_EQ(c.ice.bond.young_modulus, 6.26e8);    // docs/model.md#parallel-bonds, from Table 1's dt
-  EXPECT_EQ(c.time.step_fraction, 1.0 / 30.0);    // [5]
+  EXPECT_EQ(c.ice.water.drag_coefficient, 0.15);      // C_d of [3]
+  EXPECT_EQ(c.ship.draught, 9.0);                     // Snow Dragon draught
+  EXPECT_EQ(c.sheet.young_modulus, 3e9);              // docs/model.md#sheet-modulus-and-strength
+  EXPECT_TRUE(std::isnan(c.ice.bond.young_modulus));  // derived from it (virtual bending test)
+  EXPECT_EQ(c.time.step_fraction, 1.0 / 30.0);        // [5]
   EXPECT_EQ(c.ship.contact.normal_stiffness, c.ice.contact.normal_stiffness);
   EXPECT_EQ(c.ice.water.density, 1025.0);
   EXPECT_EQ(c.ice.gravity, 9.81);
@@ -59,7 +60,7 @@ TEST(CaseDefaults, EqualPaperTable1) {
   EXPECT_FALSE(c.time.step.has_value());
   EXPECT_FALSE(c.ship.travel.has_value());
   EXPECT_FALSE(c.analysis.steady_start.has_value());
-  EXPECT_FALSE(c.empirical.flexural_strength.has_value());
+  EXPECT_FALSE(c.sheet.flexural_strength.has_value());  // the bond strengths as given
   EXPECT_EQ(c.name, "case");
   EXPECT_EQ(c.ship.mesh, (dir / "hull.obj").lexically_normal());
 }
@@ -297,6 +298,78 @@ TEST(CaseOverrides, ShipContactStiffnessFollowsIceUnlessSet) {
                         {"ice.contact.normal_stiffness=5e7", "ship.contact.normal_stiffness=2e8"})
                 .ship.contact.normal_stiffness,
             2e8);
+}
+
+// ---- the sheet's modulus and strength against the bond keys (docs/case-reference.md) ----
+
+TEST(CaseSheetMaterial, ABondModulusKeyAloneIsUsedAndTheSheetDefaultIsNotApplied) {
+  ScratchDir dir;
+  const CaseConfig a = loadMinimal(dir, "[ice.bond]\nyoung_modulus = 6.26e8\n");
+  EXPECT_EQ(a.ice.bond.young_modulus, 6.26e8);
+  EXPECT_FALSE(a.sheet.young_modulus.has_value());
+  const CaseConfig b = loadMinimal(dir, "", {"ice.bond.normal_stiffness=2.95e8"});
+  EXPECT_EQ(b.ice.bond.normal_stiffness, 2.95e8);
+  EXPECT_FALSE(b.sheet.young_modulus.has_value());
+  const CaseConfig c = loadMinimal(dir, "", {"ice.young_modulus=5e9"});
+  EXPECT_EQ(c.sheet.young_modulus, 5e9);
+  EXPECT_TRUE(std::isnan(c.ice.bond.young_modulus));
+  // The resolved case reads back the same: the derived keys stay unset, the targets given.
+  for (const CaseConfig* x : {&a, &b, &c})
+    EXPECT_TRUE(sameKeys(*x, loadCaseFromString(x->resolved_toml, dir / "case.toml", {})));
+}
+
+TEST(CaseSheetMaterial, AFlexuralStrengthLeavesTheBondStrengthsToBeDerived) {
+  ScratchDir dir;
+  const CaseConfig c = loadMinimal(dir, "[ice]\nflexural_strength = 0.5e6\n");
+  EXPECT_EQ(c.sheet.flexural_strength, 0.5e6);
+  EXPECT_TRUE(std::isnan(c.ice.bond.tensile_strength));
+  EXPECT_TRUE(std::isnan(c.ice.bond.shear_strength));
+  EXPECT_TRUE(sameKeys(c, loadCaseFromString(c.resolved_toml, dir / "case.toml", {})));
+  const CaseConfig d = loadMinimal(dir, "[ice.bond]\nshear_strength = 0.8e6\n");
+  EXPECT_EQ(d.ice.bond.tensile_strength, 1.2e6);  // Table 1 for the one not given
+  EXPECT_EQ(d.ice.bond.shear_strength, 0.8e6);
+}
+
+TEST(CaseSheetMaterial, MaterialAndBondKeyTogetherAreAnInputErrorNamingBoth) {
+  ScratchDir dir;
+  struct Pair {
+    std::string toml;
+    std::vector<std::string> overrides;
+    std::vector<std::string> expect;
+  };
+  const std::vector<Pair> pairs = {
+      {"[ice]\nyoung_modulus = 3e9\n[ice.bond]\nyoung_modulus = 6.26e8\n",
+       {},
+       {"case.toml:2:", "ice.young_modulus", "case.toml:4:", "ice.bond.young_modulus"}},
+      {"[ice]\nyoung_modulus = 3e9\n",
+       {"ice.bond.normal_stiffness=2.95e8"},
+       {"case.toml:2:", "--set ice.bond.normal_stiffness=2.95e8", "ice.young_modulus"}},
+      {"",
+       {"ice.flexural_strength=0.5e6", "ice.bond.tensile_strength=1e6"},
+       {"ice.flexural_strength", "ice.bond.tensile_strength", "both set"}},
+      {"[ice]\nflexural_strength = 0.5e6\n[ice.bond]\nshear_strength = 1e6\n",
+       {},
+       {"ice.flexural_strength", "ice.bond.shear_strength"}},
+      {"[ice.bond]\nyoung_modulus = 6.26e8\nnormal_stiffness = 2.95e8\n",
+       {},
+       {"ice.bond.young_modulus", "ice.bond.normal_stiffness"}},
+  };
+  for (const Pair& p : pairs) {
+    const auto file = writeMinimalCase(dir, p.toml);
+    std::vector<std::string> args{"check", file.string()};
+    for (const auto& ov : p.overrides) {
+      args.push_back("--set");
+      args.push_back(ov);
+    }
+    ::testing::internal::CaptureStderr();
+    ::testing::internal::CaptureStdout();
+    const int rc = runCli(args);
+    ::testing::internal::GetCapturedStdout();
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(rc, 2) << p.toml << err;
+    for (const auto& s : p.expect)
+      EXPECT_NE(err.find(s), std::string::npos) << "want '" << s << "' in:\n" << err;
+  }
 }
 
 TEST(CasePaths, MeshRelativeToCaseFolderAndSetRelativeToCwd) {

@@ -63,7 +63,7 @@ TEST(Run, OutputContract) {
   const auto s = readJson(out / "summary.json");
   for (const char* k : {"particles", "bonds", "time_step", "steps", "simulated_time",
                         "wall_seconds", "particle_steps_per_second", "threads", "steady",
-                        "fracture", "floes", "empirical", "hull", "notes"}) {
+                        "fracture", "floes", "ice", "empirical", "hull", "notes"}) {
     EXPECT_TRUE(s.contains(k)) << k;
   }
   for (const char* k : {"start_distance", "end_distance", "mean_force", "max_force", "std_force",
@@ -109,7 +109,23 @@ TEST(Run, OutputContract) {
   EXPECT_FALSE(s["git_commit"].get<std::string>().empty());
   const double dt = s["time_step"].get<double>();
   EXPECT_GT(dt, 1e-5);
-  EXPECT_LT(dt, 1e-4);  // [4], [5] for 0.6 m spheres and the default bond: 47 us
+  EXPECT_LT(dt, 1e-4);  // [4], [5] for 0.6 m spheres and the bond of E = 3 GPa: 18 us
+  EXPECT_EQ(s["time_step_spring"].get<std::string>(), "bond normal");
+  // The sheet's modulus and strength (docs/model.md#outputs "ice"): the default target E = 3 GPa
+  // reached by the derived bonds, no σ_f target (the bond strengths as given).
+  for (const char* k :
+       {"young_modulus", "flexural_strength", "achieved_young_modulus",
+        "achieved_flexural_strength", "bond_young_modulus", "bond_tensile_strength", "packing"}) {
+    EXPECT_TRUE(s["ice"].contains(k)) << k;
+  }
+  EXPECT_EQ(s["ice"]["young_modulus"].get<double>(), 3e9);
+  EXPECT_TRUE(s["ice"]["flexural_strength"].is_null());
+  EXPECT_NEAR(s["ice"]["achieved_young_modulus"].get<double>() / 3e9, 1.0, 0.02);
+  EXPECT_EQ(s["ice"]["bond_tensile_strength"].get<double>(), 1.2e6);
+  EXPECT_EQ(s["ice"]["packing"].get<std::string>(), "hexagonal");
+  // The empirical formulas use the same sheet's E and σ_f.
+  EXPECT_EQ(s["empirical"]["young_modulus"], s["ice"]["achieved_young_modulus"]);
+  EXPECT_EQ(s["empirical"]["flexural_strength"], s["ice"]["achieved_flexural_strength"]);
   EXPECT_NEAR(s["simulated_time"].get<double>(), 1.2 / 2.0, dt);
   EXPECT_EQ(s["fracture"]["broken_bonds"].get<int>(),
             s["fracture"]["tensile"].get<int>() + s["fracture"]["shear"].get<int>());
@@ -159,14 +175,33 @@ TEST(Run, TimeStepAboveTheLimitIsRefused) {
   EXPECT_TRUE(std::filesystem::exists(dir / "kept" / "notes.txt"));
 }
 
-TEST(Run, ShipWiderThanTheIceIsRefused) {
+TEST(Run, ShipWiderThanTheIceIsRefusedWhileASideEdgeIsHeld) {
   ScratchDir dir;
   const auto case_file = dir.write("tiny.toml", tinyCase());
-  ::testing::internal::CaptureStderr();
-  EXPECT_EQ(
-      run({"run", case_file.string(), "-o", (dir / "out").string(), "--set", "ice.width=1.5"}), 2);
-  const std::string err = ::testing::internal::GetCapturedStderr();
-  EXPECT_NE(err.find("ice.width"), std::string::npos) << err;
+  for (const char* edges : {"boundary.edges=port,starboard,far", "boundary.edges=starboard"}) {
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(run({"run", case_file.string(), "-o", (dir / "out").string(), "--set",
+                   "ice.width=1.5", "--set", edges}),
+              2);
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("ship beam at the waterline"), std::string::npos) << err;
+    EXPECT_NE(err.find("ice.width = 1.50 m"), std::string::npos) << err;
+    EXPECT_NE(err.find("free both side edges"), std::string::npos) << err;
+  }
+}
+
+TEST(Run, ShipWiderThanTheIceRunsWhenBothSideEdgesAreFree) {
+  // A 2-D test (a ramp, a tank): the 2.06 m hull in a 1.5 m strip held only at its far end.
+  ScratchDir dir;
+  const auto case_file = dir.write("tiny.toml", tinyCase());
+  const auto out = dir / "out";
+  ASSERT_EQ(run({"run", case_file.string(), "-o", out.string(), "--quiet", "--set", "ice.width=1.5",
+                 "--set", "boundary.edges=far", "--set", "ship.travel=0.5"}),
+            0);
+  const auto s = readJson(out / "summary.json");
+  EXPECT_GT(s["hull"]["beam_waterline"].get<double>(), 1.5);
+  EXPECT_TRUE(s["complete"].get<bool>());
+  EXPECT_GT(s["particles"].get<int>(), 0);
 }
 
 TEST(Run, DivergenceStopsWithExitThreeAndKeepsResults) {

@@ -102,6 +102,7 @@ struct CalibrationResult {
   double first_break_strength = 0.0;   ///< Pa, strength formula at first_break_force
   double bond_tensile_strength = 0.0;  ///< Pa, ice.bond.tensile_strength used
   double bond_shear_strength = 0.0;    ///< Pa, ice.bond.shear_strength used
+  double bond_young_modulus = 0.0;     ///< Pa, E_b used (bondModulus)
   std::uint32_t broken_tensile = 0;    ///< bonds broken by [1] up to the end of the run
   std::uint32_t broken_shear = 0;      ///< bonds broken by [2]
   double support_reaction_ratio =

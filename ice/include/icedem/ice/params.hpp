@@ -23,9 +23,14 @@ struct ContactLaw {
 
 /// Parallel bond (Potyondy & Cundall 2004; docs/model.md#parallel-bonds, paper [1], [2]).
 struct BondLaw {
-  double tensile_strength = 1.2e6;   ///< sigma_t, Pa (Table 1 "maximum bonding strength")
-  double shear_strength = 1.2e6;     ///< tau_s, Pa
-  double young_modulus = 6.26e8;     ///< E_b, Pa: k_n (per area) = E_b / (r_i + r_j)
+  double tensile_strength = 1.2e6;  ///< sigma_t, Pa (Table 1 "maximum bonding strength");
+                                    ///< NaN: to be derived from ice.flexural_strength
+  double shear_strength = 1.2e6;    ///< tau_s, Pa
+  double young_modulus = 6.26e8;    ///< E_b, Pa: k_n (per area) = E_b / (r_i + r_j). This bare
+                                    ///< default (the bond that reproduces Table 1's dt; a sheet of
+                                    ///< E = 0.46 GPa) is for code that builds IceParams directly; a
+                                    ///< case file derives E_b from the sheet's ice.young_modulus
+                                    ///< (sheet_material.hpp). NaN: not yet derived.
   double normal_stiffness = kUnset;  ///< k_n*A in N/m; when set it replaces young_modulus
   double stiffness_ratio = 2.0;      ///< k_n / k_s
   double radius_ratio = 1.0;         ///< lambda: bond radius R = lambda * min(r_i, r_j)
