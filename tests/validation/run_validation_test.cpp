@@ -51,8 +51,9 @@ nlohmann::json runCase(const std::string& toml, const std::vector<std::string>& 
 // boat with a 5.3 m bow.
 
 // The golden case: ~1900 spheres, the 1:4 demo hull (44 m in metres), 0.3 s at 3 m/s from the
-// ice edge: the first contacts and the first breaks. Its mean F_y (+43 kN) exceeds |mean F_x|
-// (40 kN) by design of the lattice, not by a bug (tests/golden/README.md): 20 m holds 38
+// ice edge: the first contacts and the first breaks. Its mean F_y (+3.5 kN against a mean F_x
+// of -11.1 kN with E = 3 GPa; +43 kN against -40 kN with the earlier soft bond) comes from the
+// lattice, not from a bug (tests/golden/README.md): 20 m holds 38
 // hexagonal rows, an even number, and such a sheet is not mirror-symmetric about y = 0 (the
 // mirror image of each row is a row shifted by r in x), so the symmetric stem meets a
 // starboard sphere first and one sphere on its fine flank pushes it to port.
