@@ -486,7 +486,13 @@ TEST(CaseResolved, CheckPrintsTheResolvedCase) {
   ::testing::internal::CaptureStdout();
   EXPECT_EQ(runCli({"check", file.string(), "--set", "ship.speed=2"}), 0);
   const std::string out = ::testing::internal::GetCapturedStdout();
-  EXPECT_EQ(out, loadCase(file, {"ship.speed=2"}).resolved_toml);
+  // The resolved case, then the values icedem derives from it, as comments (not case keys).
+  const std::string resolved = loadCase(file, {"ship.speed=2"}).resolved_toml;
+  EXPECT_EQ(out.substr(0, resolved.size()), resolved);
+  const std::string derived = out.substr(std::min(resolved.size(), out.size()));
+  EXPECT_NE(derived.find("# Derived by icedem"), std::string::npos) << derived;
+  EXPECT_NE(derived.find("ice.bond.young_modulus = "), std::string::npos) << derived;
+  EXPECT_NE(derived.find("# time step: "), std::string::npos) << derived;
 }
 
 TEST(CaseResolved, JsonHasNullForUnsetKeys) {

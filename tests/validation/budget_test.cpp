@@ -43,6 +43,7 @@
 #include <random>
 
 #include "bond_law_reference.hpp"
+#include "calibration_cache.hpp"
 #include "case_schema.hpp"
 #include "h5.hpp"
 #include "icedem/coupling/hull_coupling.hpp"
@@ -81,9 +82,13 @@ steady_start = 0.3
 steady_end = 1.2
 )";
 
+/// The case with its bonds derived from the sheet's E and sigma_f, as Simulation derives them
+/// (calibration_cache.hpp resolveSheetMaterial).
 CaseConfig budgetCase(const std::vector<std::string>& overrides) {
   const fs::path origin = fs::path(ICEDEM_SOURCE_DIR) / "assets/cases/budget.toml";
-  return loadCaseFromString(kCase, origin, overrides);
+  CaseConfig c = loadCaseFromString(kCase, origin, overrides);
+  c.ice = resolveSheetMaterial(c).inverse.params;
+  return c;
 }
 
 /// Potential energy of the buoyancy of a sphere of radius r whose bottom is b = z_w − (z_c − r)
