@@ -31,6 +31,10 @@ find_package(tomlplusplus REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# CGAL (header-only; GMP/MPFR for its exact predicates): Delaunay triangulation and Voronoi
+# cells of the random ice packing (ice/src/random_packing.cpp).
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL 5.5 REQUIRED)
 
 # ---- warnings and sanitizers, applied to our targets only ----
 add_library(icedem_warnings INTERFACE)

@@ -10,7 +10,7 @@ endif()
 add_library(ice STATIC ${ICE_SOURCES})
 add_library(icedem::ice ALIAS ice)
 target_include_directories(ice PUBLIC include)
-target_link_libraries(ice PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX icedem_warnings)
+target_link_libraries(ice PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL icedem_warnings)
 # bond_kernel.cpp: sqrt vectorises only without errno (same results, errno untouched);
 # no FMA contraction in any clone or with ICEDEM_NATIVE, so every build gives the same bits.
 # -Wno-psabi: its 32-byte lane vectors pass between inlined helpers of one file only.

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libbullet-dev libeigen3-dev libassimp-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libcgal-dev libcli11-dev libtomlplusplus-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   python3 python3-numpy python3-h5py python3-matplotlib
 )
 if [[ "${1:-}" == "--dev" ]]; then

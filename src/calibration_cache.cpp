@@ -18,7 +18,7 @@ namespace icedem::app {
 
 namespace {
 
-constexpr int kFormat = 2;  ///< bump when the test procedure changes its results
+constexpr int kFormat = 4;  ///< bump when the test procedure changes its results
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -60,15 +60,18 @@ std::string calibrationKey(ice::StrengthTest test, const ice::IceParams& p,
   std::ostringstream os;
   os.precision(17);
   os << "format=" << kFormat << " test=" << ice::testName(test) << " thickness=" << p.thickness
-     << " density=" << p.density << " layers=" << p.layers << " size_jitter=" << p.size_jitter
-     << " seed=" << p.seed << " contact=" << p.contact.normal_stiffness << ','
-     << p.contact.stiffness_ratio << ',' << p.contact.friction << ',' << p.contact.restitution
-     << " bond=" << p.bond.tensile_strength << ',' << p.bond.shear_strength << ','
-     << p.bond.young_modulus << ',' << p.bond.normal_stiffness << ',' << p.bond.stiffness_ratio
-     << ',' << p.bond.radius_ratio << ',' << p.bond.damping_ratio << ',' << p.bond.gap_tolerance
+     << " density=" << p.density << " layers=" << p.layers
+     << " packing=" << (p.packing == ice::Packing::Random ? "random" : "hexagonal")
+     << " size_spread=" << p.size_spread << " size_jitter=" << p.size_jitter << " seed=" << p.seed
+     << " contact=" << p.contact.normal_stiffness << ',' << p.contact.stiffness_ratio << ','
+     << p.contact.friction << ',' << p.contact.restitution << " bond=" << p.bond.tensile_strength
+     << ',' << p.bond.shear_strength << ',' << p.bond.young_modulus << ','
+     << p.bond.normal_stiffness << ',' << p.bond.stiffness_ratio << ',' << p.bond.radius_ratio
+     << ',' << p.bond.damping_ratio << ',' << p.bond.gap_tolerance
      << " options=" << o.span_over_thickness << ',' << o.rows_per_layer << ','
      << o.rows_scale_with_layers << ',' << o.compression_length_over_width << ','
-     << o.compression_rows_per_layer << ',' << o.loading_periods << ',' << o.drop_fraction;
+     << o.compression_rows_per_layer << ',' << o.loading_periods << ',' << o.drop_fraction
+     << " angle=" << o.angle_deg << " width=" << o.width;
   return os.str();
 }
 
@@ -89,7 +92,8 @@ nlohmann::json calibrationJson(const ice::CalibrationResult& r, bool with_curve)
                              {"loading_speed", g.loading_speed},
                              {"lowest_period", g.lowest_period},
                              {"time_step", g.time_step},
-                             {"steps", g.steps}};
+                             {"steps", g.steps},
+                             {"angle_deg", g.angle_deg}};
   nlohmann::json j;
   j["test"] = ice::testName(r.test);
   j[r.test == ice::StrengthTest::Flexural ? "flexural_strength" : "compressive_strength"] =
@@ -105,6 +109,7 @@ nlohmann::json calibrationJson(const ice::CalibrationResult& r, bool with_curve)
   j["broken_bonds"] = {{"tensile", r.broken_tensile}, {"shear", r.broken_shear}};
   if (r.test == ice::StrengthTest::Flexural)
     j["support_reaction_ratio"] = finiteOrNull(r.support_reaction_ratio);
+  j["angle_deg"] = g.angle_deg;
   j["geometry"] = geometry;
   if (with_curve) j["curve"] = r.curve;
   return j;
@@ -146,6 +151,7 @@ ice::CalibrationResult calibrationFromJson(const nlohmann::json& j) {
   o.lowest_period = g.at("lowest_period").get<double>();
   o.time_step = g.at("time_step").get<double>();
   o.steps = g.at("steps").get<std::uint64_t>();
+  o.angle_deg = g.value("angle_deg", 0.0);
   return r;
 }
 
@@ -265,7 +271,7 @@ SheetMaterial resolveSheetMaterial(const CaseConfig& config) {
   SheetMaterial m;
   m.young_modulus = config.sheet.young_modulus;
   m.flexural_strength = config.sheet.flexural_strength;
-  m.packing = "hexagonal";
+  m.packing = config.ice.packing == ice::Packing::Random ? "random" : "hexagonal";
   const ice::SheetTargets t = targetsOf(config);
   const ice::CalibrationOptions options;  // the rig of `icedem calibrate flexural`
   const std::string key = sheetMaterialKey(config.ice, t, options);

@@ -253,12 +253,39 @@ std::vector<Entry> buildSchema() {
   s.push_back(integer(
       "ice.layers", "", 1, Range{1, 64}, "close-packed particle layers; d = H / layers",
       [](auto& c) -> auto& { return c.ice.layers; }));
+  {
+    // A choice stored as ice::Packing (the choice() builder binds a string field).
+    Entry e;
+    e.key = {"ice.packing",
+             KeyType::Choice,
+             "",
+             "",
+             "\"random\" | \"hexagonal\"",
+             "sphere placement: \"hexagonal\" (close-packed rows along x, any layers) or "
+             "\"random\" (disordered, isotropic bonds, one layer; smaller time step, "
+             "docs/model.md#packing)"};
+    e.choices = {"random", "hexagonal"};
+    e.default_value = std::string("hexagonal");
+    e.get = [](const C& c) {
+      return Value(std::string(c.ice.packing == ice::Packing::Random ? "random" : "hexagonal"));
+    };
+    e.set = [](C& c, const Value& v) {
+      c.ice.packing =
+          std::get<std::string>(v) == "random" ? ice::Packing::Random : ice::Packing::Hexagonal;
+    };
+    s.push_back(std::move(e));
+  }
+  s.push_back(real(
+      "ice.size_spread", "", 0.1, Range{0.0, 0.5},
+      "random packing: radii uniform in rbar * [1 - spread, 1 + spread] (0.1: a standard "
+      "deviation of 5.8 % of the mean, docs/model.md#packing; hexagonal: ignored)",
+      [](auto& c) -> auto& { return c.ice.size_spread; }));
   s.push_back(real(
       "ice.size_jitter", "", 0.0, Range{0.0, 1.0, false, true},
       "radii r * (1 - jitter * U[0,1)), seeded; 0 = uniform lattice",
       [](auto& c) -> auto& { return c.ice.size_jitter; }));
   s.push_back(integer(
-      "ice.seed", "", 1, kNonNegative, "seed of the size-jitter generator",
+      "ice.seed", "", 1, kNonNegative, "seed of the random packing and the size jitter",
       [](auto& c) -> auto& { return c.ice.seed; }));
   s.push_back(real(
       "ice.gravity", "m/s^2", 9.81, kNonNegative,
@@ -1230,6 +1257,12 @@ class Resolver {
                                     *c.analysis.steady_start, *c.analysis.steady_end));
     }
     crossCheckShipMotion(c, given);
+    if (c.ice.packing == ice::Packing::Random && c.ice.layers > 1) {
+      errors_.push_back(fmt::format(
+          "{} = {}: ice.packing = \"random\" supports one layer only; set ice.packing = "
+          "\"hexagonal\" for several layers (docs/model.md#packing)",
+          whereKey(given, "ice.layers"), c.ice.layers));
+    }
     if (c.ice.thickness / c.ice.layers > std::min(c.ice.length, c.ice.width)) {
       errors_.push_back(fmt::format("{} = {}: the particle diameter exceeds the sheet ({} x {} m)",
                                     whereKey(given, "ice.thickness"), c.ice.thickness, c.ice.length,

@@ -35,6 +35,8 @@ struct CalibrateArgs {
   bool curve = false;
   double loading_periods = ice::CalibrationOptions{}.loading_periods;
   double span_ratio = ice::CalibrationOptions{}.span_over_thickness;
+  double angle = 0.0;
+  double width = ice::kUnset;
 };
 
 void printText(const ice::CalibrationResult& r, bool cached, double wall) {
@@ -47,18 +49,20 @@ void printText(const ice::CalibrationResult& r, bool cached, double wall) {
   if (flex) {
     std::cout << fmt::format(
         "specimen: three-point bending, span L = {:.4g} m, width b = {:.4g} m ({} rows), "
-        "thickness h = {:.4g} m ({} layer{} of d = {:.4g} m), beam length {:.4g} m\n",
+        "thickness h = {:.4g} m ({} layer{} of d = {:.4g} m), beam length {:.4g} m, axis at "
+        "{:.4g} deg to x\n",
         g.span, g.width, g.rows, g.thickness, g.layers, g.layers == 1 ? "" : "s", g.diameter,
-        g.length);
+        g.length, g.angle_deg);
     std::cout << fmt::format(
         "rig: {} prescribed loader spheres at midspan (top layer), {} z-held support spheres "
         "(bottom layer); {} spheres, {} bonds\n",
         g.loaded_particles, g.support_particles, g.particles, g.bonds);
   } else {
     std::cout << fmt::format(
-        "specimen: uniaxial compression along x, block {:.4g} m x {:.4g} m ({} rows) x {:.4g} m "
-        "({} layer{} of d = {:.4g} m)\n",
-        g.length, g.width, g.rows, g.thickness, g.layers, g.layers == 1 ? "" : "s", g.diameter);
+        "specimen: uniaxial compression along its axis at {:.4g} deg to x, block {:.4g} m x "
+        "{:.4g} m ({} rows) x {:.4g} m ({} layer{} of d = {:.4g} m)\n",
+        g.angle_deg, g.length, g.width, g.rows, g.thickness, g.layers, g.layers == 1 ? "" : "s",
+        g.diameter);
     std::cout << fmt::format(
         "rig: {} platen spheres (unbonded, prescribed); {} spheres, {} bonds\n", g.loaded_particles,
         g.particles, g.bonds);
@@ -102,6 +106,14 @@ void registerCalibrateCommand(CLI::App& app, GlobalOptions& globals) {
       ->check(numberAbove(0.0, false));
   cmd->add_option("--span-ratio", args->span_ratio, "bending span / thickness (>= 5 advised)")
       ->check(CLI::Range(1.0, 100.0));
+  cmd->add_option("--angle", args->angle,
+                  "specimen axis at DEG to the sheet's x (degrees; the specimen is cut from a "
+                  "larger sheet of the case's packing)")
+      ->check(CLI::Range(-360.0, 360.0));
+  cmd->add_option("--width", args->width,
+                  "specimen width b in m (default: 2 hexagonal rows per layer for the lattice "
+                  "at 0 degrees, else 10 thicknesses)")
+      ->check(numberAbove(0.0, false));
   cmd->footer(
       "The specimen is cut from the case's own lattice (thickness, layers, jitter, bond and "
       "contact laws) with water, gravity and held edges off. sigma_f = 3 F L / (2 b h^2), "
@@ -117,6 +129,8 @@ void registerCalibrateCommand(CLI::App& app, GlobalOptions& globals) {
     ice::CalibrationOptions options;
     options.loading_periods = args->loading_periods;
     options.span_over_thickness = args->span_ratio;
+    options.angle_deg = args->angle;
+    options.width = args->width;
     options.threads = globals.threads > 0 ? globals.threads : 1;
 
     std::optional<ice::CalibrationResult> result;

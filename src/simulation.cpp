@@ -165,6 +165,10 @@ CaseTimeStep caseTimeStep(const CaseConfig& c, const ice::IceSolver& ice) {
     const double t_bc = M_PI / std::sqrt(2.0 * hull_k / m * (1.0 - zeta * zeta));
     out.limit = t_bc * c.time.step_fraction;
     out.spring = "hull contact normal (ship.contact.normal_stiffness)";
+    if (limit.dashpot_dt < out.limit) {  // the bond dashpots' own limit (docs/model.md#time-step)
+      out.limit = limit.dashpot_dt;
+      out.spring = "bond dashpot";
+    }
   }
   out.dt = out.limit;
   if (c.time.step) {

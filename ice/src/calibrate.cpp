@@ -28,6 +28,47 @@ IceParams specimenParams(const IceParams& p, double length, double width) {
   return s;
 }
 
+/// True when the specimen is cut out of a larger sheet (calibrate.hpp, "Cut").
+bool isCut(const IceParams& p, const CalibrationOptions& o) {
+  return p.packing != Packing::Hexagonal || o.angle_deg != 0.0 || !std::isnan(o.width);
+}
+
+/// The specimen [0, length] x [−width/2, width/2] in its own frame, cut from a sheet of p's
+/// packing with its axis at angle_deg to the sheet's x (calibrate.hpp, "Cut").
+Scene cutSpecimen(const IceParams& sp, double length, double width, double angle_deg) {
+  const double a = angle_deg * law::kPi / 180.0;
+  const double c = std::cos(a), sn = std::sin(a);
+  const double margin = 2.0 * latticeDiameter(sp);
+  IceParams big = sp;
+  big.length = std::abs(length * c) + std::abs(width * sn) + 2.0 * margin;
+  big.width = std::abs(length * sn) + std::abs(width * c) + 2.0 * margin;
+  const Scene sheet = levelIceSheet(big);
+  const Vec3 centre(0.5 * big.length, 0.0, 0.0);
+  Scene out;
+  std::vector<std::uint32_t> map(sheet.model.size(), UINT32_MAX);
+  for (std::uint32_t i = 0; i < sheet.model.size(); ++i) {
+    const Vec3 rel = sheet.state.position[i] - centre;
+    const Vec3 local(c * rel.x() + sn * rel.y() + 0.5 * length, -sn * rel.x() + c * rel.y(),
+                     sheet.state.position[i].z());
+    const double r = sheet.model.radius[i];
+    if (local.x() < r || local.x() > length - r || std::abs(local.y()) > 0.5 * width - r) continue;
+    map[i] = addSphere(out, local, r, sp.density);
+    out.cell_area.push_back(sheet.cell_area[i]);
+  }
+  for (auto [i, j] : sheet.bonds)
+    if (map[i] != UINT32_MAX && map[j] != UINT32_MAX) out.bonds.push_back({map[i], map[j]});
+  if (out.model.size() < 4) throw std::invalid_argument("calibrate: the cut specimen is empty");
+  return out;
+}
+
+/// Spheres whose centre is within `band` of x = x0.
+std::vector<std::uint32_t> nearX(const Scene& s, double x0, double band) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < s.model.size(); ++i)
+    if (std::abs(s.state.position[i].x() - x0) <= band) out.push_back(i);
+  return out;
+}
+
 /// Cut width that holds exactly `rows` hexagonal rows in every layer: the generator keeps
 /// spheres wholly inside, rows k (√3/2) d apart, layer 0 centred in the slack
 /// s = B − d − (rows − 1)(√3/2) d, odd layers a further (√3/2) d / 3 over: s = 2/3 row fits
@@ -182,19 +223,41 @@ CalibrationResult flexuralTest(const IceParams& p, const CalibrationOptions& o) 
   const long overhang = std::max(1L, std::lround(h / d));                   // per end, in d
   const double span = m * d;
   const double length = (m + 2 * overhang) * d;  // a multiple of d: mirror-symmetric lattice
-  const double b = rows * kSqrt3 / 2.0 * d;
+  const bool cut = isCut(p, o);
+  const double b = !cut                  ? rows * kSqrt3 / 2.0 * d
+                   : std::isnan(o.width) ? kCutWidthOverThickness * h
+                                         : o.width;
 
-  const IceParams sp = specimenParams(p, length, cutWidth(rows, layers, d));
-  Scene scene = levelIceSheet(sp);
+  const IceParams sp = specimenParams(p, length, cut ? b : cutWidth(rows, layers, d));
+  Scene scene = cut ? cutSpecimen(sp, length, b, o.angle_deg) : levelIceSheet(sp);
   const std::vector<int> layer = layerOf(scene, d);
-  for (int k = 0; k < layers; ++k)
-    if (rowCount(scene, layer, k, d) != rows)
-      throw std::logic_error("calibrate: the beam cut does not hold the intended rows");
+  if (!cut)
+    for (int k = 0; k < layers; ++k)
+      if (rowCount(scene, layer, k, d) != rows)
+        throw std::logic_error("calibrate: the beam cut does not hold the intended rows");
   const double xm = 0.5 * length;
-  const std::vector<std::uint32_t> loaded = nearestInLayer(scene, layer, layers - 1, xm, r);
-  std::vector<std::uint32_t> supports = nearestInLayer(scene, layer, 0, xm - 0.5 * span, r);
-  for (std::uint32_t i : nearestInLayer(scene, layer, 0, xm + 0.5 * span, r)) supports.push_back(i);
-  for (std::uint32_t i : loaded) scene.model.flags[i] |= kFixed;
+  std::vector<std::uint32_t> loaded, supports;
+  if (!cut) {
+    loaded = nearestInLayer(scene, layer, layers - 1, xm, r);
+    supports = nearestInLayer(scene, layer, 0, xm - 0.5 * span, r);
+    for (std::uint32_t i : nearestInLayer(scene, layer, 0, xm + 0.5 * span, r))
+      supports.push_back(i);
+  } else {
+    // Bands a quarter diameter wide each side: a line load and line supports (a wider band
+    // flattens the beam over it and shortens the span).
+    for (std::uint32_t i : nearX(scene, xm, 0.25 * d))
+      if (layer[i] == layers - 1) loaded.push_back(i);
+    for (const double xs : {xm - 0.5 * span, xm + 0.5 * span})
+      for (std::uint32_t i : nearX(scene, xs, 0.25 * d))
+        if (layer[i] == 0) supports.push_back(i);
+  }
+  // Lattice at 0°: the loader is held whole (exact by the mirror symmetry); a cut specimen
+  // has no such symmetry, so its loader has only z prescribed (x and rotation free), the
+  // line load of a three-point test.
+  if (!cut)
+    for (std::uint32_t i : loaded) scene.model.flags[i] |= kFixed;
+  std::vector<double> loader_z;
+  for (std::uint32_t i : loaded) loader_z.push_back(scene.state.position[i].z());
   std::vector<double> support_z;
   for (std::uint32_t i : supports) support_z.push_back(scene.state.position[i].z());
 
@@ -234,7 +297,9 @@ CalibrationResult flexuralTest(const IceParams& p, const CalibrationOptions& o) 
        speed,
        period,
        dt,
-       0};
+       0,
+       o.angle_deg};
+  if (cut) g.rows = 0;
 
   Recorder rec;
   const auto expected = static_cast<std::size_t>((ramp + 3.0 * o.loading_periods * period) / dt);
@@ -262,7 +327,16 @@ CalibrationResult flexuralTest(const IceParams& p, const CalibrationOptions& o) 
       st.velocity[i].z() = 0.0;
       st.force[i].z() = 0.0;  // no predicted z velocity for the next step's dashpots
     }
-    for (std::uint32_t i : loaded) st.position[i] += st.velocity[i] * dt;
+    if (!cut) {
+      for (std::uint32_t i : loaded) st.position[i] += st.velocity[i] * dt;
+    } else {
+      for (std::size_t k = 0; k < loaded.size(); ++k) {  // z prescribed, the rest free
+        const std::uint32_t i = loaded[k];
+        st.position[i].z() = loader_z[k] - (deflection - vz * dt);
+        st.velocity[i].z() = vz;
+        st.force[i].z() = 0.0;
+      }
+    }
     const std::size_t seen = breaks.size();
     ice.breakBonds(t, breaks);
     const bool done =
@@ -306,16 +380,20 @@ CalibrationResult compressiveTest(const IceParams& p, const CalibrationOptions& 
   const double r = 0.5 * d;
   const int layers = p.layers;
   const int rows = o.compression_rows_per_layer * (o.rows_scale_with_layers ? layers : 1);
-  const double b = rows * kSqrt3 / 2.0 * d;
+  const bool cut = isCut(p, o);
+  const double b = !cut                  ? rows * kSqrt3 / 2.0 * d
+                   : std::isnan(o.width) ? kCutWidthOverThickness * h
+                                         : o.width;
   const long columns = std::max(4L, std::lround(o.compression_length_over_width * b / d));
   const double length = columns * d;
 
-  const IceParams sp = specimenParams(p, length, cutWidth(rows, layers, d));
-  Scene scene = levelIceSheet(sp);
+  const IceParams sp = specimenParams(p, length, cut ? b : cutWidth(rows, layers, d));
+  Scene scene = cut ? cutSpecimen(sp, length, b, o.angle_deg) : levelIceSheet(sp);
   const std::vector<int> layer = layerOf(scene, d);
-  for (int k = 0; k < layers; ++k)
-    if (rowCount(scene, layer, k, d) != rows)
-      throw std::logic_error("calibrate: the block cut does not hold the intended rows");
+  if (!cut)
+    for (int k = 0; k < layers; ++k)
+      if (rowCount(scene, layer, k, d) != rows)
+        throw std::logic_error("calibrate: the block cut does not hold the intended rows");
   const auto particles = scene.model.size();
   const double mass = totalMass(scene);
 
@@ -331,6 +409,13 @@ CalibrationResult compressiveTest(const IceParams& p, const CalibrationOptions& 
       it->second.second = i;
   }
   std::vector<std::uint32_t> left, right;
+  if (cut) {  // platens: the end bands of the block itself, prescribed
+    ends.clear();
+    left = nearX(scene, 0.0, 0.5 * d + r);
+    right = nearX(scene, length, 0.5 * d + r);
+    for (std::uint32_t i : left) scene.model.flags[i] |= kFixed;
+    for (std::uint32_t i : right) scene.model.flags[i] |= kFixed;
+  }
   for (const auto& [key, lr] : ends) {
     const Vec3 xl = scene.state.position[lr.first];
     const Vec3 xr = scene.state.position[lr.second];
@@ -387,7 +472,9 @@ CalibrationResult compressiveTest(const IceParams& p, const CalibrationOptions& 
        speed,
        period,
        dt,
-       0};
+       0,
+       o.angle_deg};
+  if (cut) g.rows = 0;
 
   Recorder rec;
   std::vector<double> strain;

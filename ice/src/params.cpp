@@ -88,6 +88,15 @@ void validate(const IceParams& p) {
     throw std::invalid_argument(os.str());
   }
   positive("ice.density", p.density, "kg/m^3");
+  if (!(p.size_spread >= 0.0 && p.size_spread <= 0.5))
+    fail("ice.size_spread", p.size_spread, "",
+         "must be in [0, 0.5] (half-width of the radius distribution, a fraction of the mean)");
+  if (p.packing == Packing::Random && p.layers > 1) {
+    std::ostringstream os;
+    os << "ice.packing = \"random\" supports ice.layers = 1 only (got " << p.layers
+       << "): several layers need ice.packing = \"hexagonal\" (docs/model.md#packing)";
+    throw std::invalid_argument(os.str());
+  }
   if (!(p.size_jitter >= 0.0 && p.size_jitter < 1.0))
     fail("ice.size_jitter", p.size_jitter, "", "must be in [0, 1) (a fraction of the radius)");
   if (!(p.gravity >= 0.0)) fail("gravity", p.gravity, "m/s^2", "must be >= 0");

@@ -7,6 +7,7 @@
 
 #include "icedem/ice/laws.hpp"
 #include "icedem/ice/neighbours.hpp"
+#include "random_packing.hpp"
 
 namespace icedem::ice {
 
@@ -96,14 +97,98 @@ void floodFreeEdges(const IceParams& p, Scene& s) {
   }
 }
 
-Scene levelIceSheet(const IceParams& p) {
-  validate(p);
+namespace {
+
+void checkFloats(const IceParams& p) {
   if (p.water.enabled && p.density >= p.water.density) {
     std::ostringstream os;
     os << "ice.density (" << p.density << " kg/m^3) is not below water.density (" << p.water.density
        << " kg/m^3): the sheet cannot float";
     throw std::invalid_argument(os.str());
   }
+}
+
+}  // namespace
+
+std::uint32_t hexagonalCount(const IceParams& p) {
+  const double d = latticeDiameter(p);
+  const double r = 0.5 * d;
+  const double h = d * std::sqrt(3.0) / 2.0;
+  const double eps = 1e-9 * d;
+  const double half_b = 0.5 * p.width;
+  const int rows0 = static_cast<int>(std::floor((p.width - 2.0 * r + eps) / h)) + 1;
+  const double y_shift = 0.5 * (p.width - 2.0 * r - (rows0 - 1) * h);
+  std::uint64_t n = 0;
+  for (int layer = 0; layer < p.layers; ++layer) {
+    const double ox = (layer % 2) ? 0.5 * d : 0.0;
+    const double oy = (layer % 2) ? h / 3.0 : 0.0;
+    for (int row = 0;; ++row) {
+      const double y = -half_b + r + y_shift + oy + row * h;
+      if (y > half_b - r + eps) break;
+      const double x0 = r + ox + ((row % 2) ? r : 0.0);
+      if (x0 > p.length - r + eps) continue;
+      n += static_cast<std::uint64_t>(std::floor((p.length - r + eps - x0) / d)) + 1;
+    }
+  }
+  return static_cast<std::uint32_t>(n);
+}
+
+double randomMeanRadius(const IceParams& p) {
+  // The random discs cover kRandomAreaFraction of the plane where the lattice's cover
+  // π/(2√3) (both at the same count per area): r̄² π (1 + s²/3) = φ_r (√3/2) d², radii
+  // uniform in r̄ [1 − s, 1 + s] (docs/model.md#packing). A fixed fraction of d/2, whatever
+  // the sheet's size.
+  const double s = p.size_spread;
+  const double phi = kRandomAreaFraction;
+  const double d = latticeDiameter(p);
+  return std::sqrt(phi * std::sqrt(3.0) / 2.0 * d * d / (law::kPi * (1.0 + s * s / 3.0)));
+}
+
+Scene levelIceSheet(const IceParams& p) {
+  validate(p);
+  checkFloats(p);
+  return p.packing == Packing::Random ? randomSheet(p) : hexagonalSheet(p);
+}
+
+Scene randomSheet(const IceParams& p) {
+  validate(p);
+  checkFloats(p);
+  if (p.layers != 1)
+    throw std::invalid_argument("ice.packing = \"random\" supports ice.layers = 1 only");
+  const std::uint32_t n = hexagonalCount(p);
+  if (n == 0) throw std::invalid_argument("ice: the sheet has no particles");
+  const double r_mean = randomMeanRadius(p);
+  const detail::DiscPacking discs =
+      detail::relaxedDiscPacking(p.length, p.width, n, r_mean, p.size_spread, p.seed);
+  detail::PlanarCells cells =
+      detail::delaunayCells(discs, p.length, p.width, kRandomBondLengthRatio);
+
+  Scene s;
+  for (auto* v :
+       {&s.model.radius, &s.model.mass, &s.model.inv_mass, &s.model.inertia, &s.model.inv_inertia})
+    v->reserve(n);
+  // size_jitter shrinks radii further (never overlaps), from its own stream of the seed.
+  SplitMix rng{p.seed ^ 0xA5A5A5A5A5A5A5A5ull};
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double ri = discs.radius[i] * (1.0 - p.size_jitter * rng.uniform());
+    const Vec3 x(discs.centre[i].x(), discs.centre[i].y(), floatingCentreHeight(p, ri));
+    addSphere(s, x, ri, p.density);
+  }
+  // Held band: one nominal diameter d = H by default, as on the lattice (docs/model.md#boundaries).
+  const double width = std::isnan(p.boundary.width) ? latticeDiameter(p) : p.boundary.width;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (isHeld(p, s.state.position[i], width)) s.model.flags[i] |= kBoundary;
+  s.bonds = std::move(cells.bonds);
+  s.cell_area = std::move(cells.cell_area);  // A_c of docs/model.md#sealed-floating-sheet
+  floodFreeEdges(p, s);
+  return s;
+}
+
+Scene hexagonalSheet(const IceParams& params) {
+  IceParams p = params;
+  p.packing = Packing::Hexagonal;
+  validate(p);
+  checkFloats(p);
   const double d = latticeDiameter(p);
   const double r = 0.5 * d;
   const double h = d * std::sqrt(3.0) / 2.0;   // row spacing

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -363,6 +364,37 @@ TimeStepLimit IceSolver::stableTimeStep(double step_fraction) const {
       model_.size() ? *std::min_element(model_.mass.begin(), model_.mass.end()) : 1.0;
   out.t_bc = law::contactTime(out.stiffness, m_min, zeta_contact_);
   out.dt = out.t_bc * step_fraction;
+
+  // The bond dashpots' own limit (docs/model.md#time-step): particle i's translational
+  // damping C_t,i = Σ max(c_n, c_s) and rotational C_r,i = Σ (c_s l_i² + max(c_b, c_t)) over
+  // its bonds, l_i = L r_i / (r_i + r_j) the arm of the glue point (the kernel's c_s, c_t).
+  // On the lattice l_i = r_i; a random sheet's bonds across gaps have l_i up to 2 r_i.
+  const std::uint32_t n = model_.size();
+  std::vector<double> c_t(n, 0.0), c_r(n, 0.0);
+  const double cs_factor = std::sqrt(1.0 / params_.bond.stiffness_ratio);
+  const double ct_factor = std::sqrt(2.0 / params_.bond.stiffness_ratio);
+  for (std::uint32_t k = 0; k < bond_model_.size(); ++k) {
+    const auto [i, j] = bond_model_.pairs[k];
+    const double ri = model_.radius[i], rj = model_.radius[j];
+    const double li = bond_model_.rest_length[k] * ri / (ri + rj);
+    const double lj = bond_model_.rest_length[k] - li;
+    const double cn = bond_model_.normal_damping[k], cs = cn * cs_factor;
+    const double cb = bond_model_.bend_damping[k], cm = std::max(cb, cb * ct_factor);
+    c_t[i] += std::max(cn, cs);
+    c_t[j] += std::max(cn, cs);
+    c_r[i] += cs * li * li + cm;
+    c_r[j] += cs * lj * lj + cm;
+  }
+  double rate = 0.0;  // 1/s, the largest γ_i
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (model_.flags[i] & kFixed) continue;
+    rate = std::max({rate, c_t[i] * model_.inv_mass[i], c_r[i] * model_.inv_inertia[i]});
+  }
+  out.dashpot_dt = rate > 0.0 ? kDashpotStepFactor / rate : std::numeric_limits<double>::infinity();
+  if (out.dashpot_dt < out.dt) {
+    out.dt = out.dashpot_dt;
+    out.spring = "bond dashpot";
+  }
   return out;
 }
 

@@ -272,10 +272,12 @@ TEST(CaseOverrides, EveryTypeFromTheCommandLine) {
   ScratchDir dir;
   const CaseConfig c = loadMinimal(
       dir, "",
-      {"ice.layers=3", "ice.seed=42", "time.allow_unstable=true", "ship.mesh_units=mm",
-       "ship.up_axis=-y", "ship.forward_axis=\"-x\"", "boundary.edges=entry,far",
-       "water.current=[0.5, -0.25, 0]", "ship.travel=150", "ice.bond.damping_ratio=0.2"});
+      {"ice.layers=3", "ice.packing=hexagonal", "ice.seed=42", "time.allow_unstable=true",
+       "ship.mesh_units=mm", "ship.up_axis=-y", "ship.forward_axis=\"-x\"",
+       "boundary.edges=entry,far", "water.current=[0.5, -0.25, 0]", "ship.travel=150",
+       "ice.bond.damping_ratio=0.2"});
   EXPECT_EQ(c.ice.layers, 3);
+  EXPECT_EQ(c.ice.packing, icedem::ice::Packing::Hexagonal);
   EXPECT_EQ(c.ice.seed, 42u);
   EXPECT_TRUE(c.time.allow_unstable);
   EXPECT_EQ(c.ship.mesh_units, "mm");

@@ -114,6 +114,12 @@ void expectSameResults(const fs::path& a, const fs::path& b) {
     for (const char* k :
          {"wall_seconds", "particle_steps_per_second", "output_seconds", "output_dir", "threads"})
       j->erase(k);
+    // Whether the virtual flexural test ran or came from the calibration cache (", cached")
+    // depends on the runs before this one, not on the results.
+    if (j->contains("empirical") && (*j)["empirical"].contains("strength_source")) {
+      std::string& s = (*j)["empirical"]["strength_source"].get_ref<std::string&>();
+      if (const auto at = s.rfind(", cached"); at != std::string::npos) s.erase(at);
+    }
   }
   EXPECT_EQ(ja.dump(), jb.dump());
 }

@@ -130,6 +130,27 @@ TEST(Floes, HexLatticeRandomBreakageMatchesBreadthFirstSearch) {
   }
 }
 
+TEST(Floes, RandomPackingBreakageMatchesBreadthFirstSearch) {
+  // The random packing's Delaunay bond graph (ice.packing = "random") with its clipped
+  // Voronoi cell areas, swept through random breakage as above.
+  IceParams p;
+  p.packing = Packing::Random;
+  const Scene sheet = smallSheet(p, 24.0, 12.0);
+  const std::uint32_t n = sheet.model.size();
+  std::mt19937_64 rng(11);
+  for (double keep : {1.0, 0.9, 0.6, 0.4, 0.35, 0.3, 0.1, 0.0}) {
+    std::bernoulli_distribution intact_d(keep);
+    std::vector<std::uint8_t> intact(sheet.bonds.size());
+    for (auto& b : intact) b = intact_d(rng) ? 1 : 0;
+    SCOPED_TRACE(keep);
+    expectMatchesOracle(n, sheet.bonds, intact, sheet.cell_area);
+  }
+  const FloeStats whole =
+      labelFloes(n, sheet.bonds, std::vector<std::uint8_t>(sheet.bonds.size(), 1), sheet.cell_area);
+  ASSERT_EQ(whole.floeCount(), 1u);
+  EXPECT_NEAR(whole.area[0], 24.0 * 12.0, 1e-9);
+}
+
 TEST(Floes, IntactLatticeIsOneFloeWithTheWholeArea) {
   const std::uint32_t nx = 10, ny = 8, n = nx * ny;
   const std::vector<Pair> pairs = hexLattice(nx, ny);

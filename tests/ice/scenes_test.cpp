@@ -28,6 +28,7 @@ TEST(Scenes, TableOneSheetHasAboutFiftyOneThousandSpheres) {
 
 TEST(Scenes, InteriorSpheresHaveSixBondsAndFloatAtEquilibrium) {
   IceParams p;
+  p.packing = Packing::Hexagonal;  // lattice-specific: six bonds of exactly d
   const Scene s = smallSheet(p, 12.0, 6.0);
   std::vector<int> degree(s.model.size(), 0);
   for (auto [i, j] : s.bonds) {
@@ -63,6 +64,7 @@ TEST(Scenes, BoundaryFlagsFollowTheEdges) {
 
 TEST(Scenes, JitterIsSeededAndBounded) {
   IceParams p;
+  p.packing = Packing::Hexagonal;  // lattice-specific: every radius starts at d/2
   p.size_jitter = 0.1;
   p.seed = 5;
   const Scene a = smallSheet(p, 6.0, 3.0), b = smallSheet(p, 6.0, 3.0);
@@ -82,6 +84,7 @@ TEST(Scenes, JitterIsSeededAndBounded) {
 
 TEST(Scenes, SeveralLayersFloatAsAWhole) {
   IceParams p;
+  p.packing = Packing::Hexagonal;  // layers > 1: the lattice only (docs/model.md#packing)
   p.layers = 2;
   const Scene s = smallSheet(p, 6.0, 3.0);
   double weight = 0.0, buoyancy = 0.0;

@@ -41,6 +41,7 @@ SleepParams quickSleep() {
 
 TEST(Sleep, DerivedThresholdsForTableOneIce) {
   IceParams p;
+  p.packing = Packing::Hexagonal;  // lattice-specific: the closed forms below take r = 0.3 m
   IceSolver s(p, smallSheet(p, 10.0, 5.0));
   SleepParams sp;
   sp.enabled = true;
@@ -112,6 +113,7 @@ TEST(Sleep, QuietIsolatedSheetFallsAsleepAndStaysPut) {
 
 TEST(Sleep, SleepingParticleWokenByAMovingBondedNeighbour) {
   IceParams p;
+  p.packing = Packing::Hexagonal;  // lattice-specific: an interior sphere has exactly 6 bonds
   IceSolver s(p, smallSheet(p, 8.0, 4.0));
   s.setSleeping(quickSleep());
   std::vector<BondBreak> br;

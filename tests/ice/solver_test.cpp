@@ -14,6 +14,7 @@ using namespace icedem::ice;
 
 TEST(Solver, TableOneTimeStepIsSetByTheBondNormalSpring) {
   IceParams p;
+  p.packing = Packing::Hexagonal;  // lattice-specific: equal 0.3 m spheres give Table 1's Δt
   const IceSolver s(p, smallSheet(p, 10.0, 5.0));
   const auto lim = s.stableTimeStep();
   EXPECT_EQ(lim.spring, "bond normal");

@@ -15,7 +15,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 using namespace icedem::ice;
 
@@ -23,6 +26,7 @@ namespace {
 
 IceParams table1(double bond_strength = 1.2e6) {
   IceParams p;  // defaults: the paper's Table 1 ice (H = 0.6 m, one layer, E_b = 6.26e8 Pa)
+  p.packing = Packing::Hexagonal;  // lattice-specific: the closed forms are the lattice's
   p.bond.tensile_strength = bond_strength;
   p.bond.shear_strength = bond_strength;
   return p;

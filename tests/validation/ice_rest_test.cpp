@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 #include <vector>
 
 #include "icedem/ice/solver.hpp"
@@ -31,6 +32,44 @@ TEST_P(SheetAtRest, MaxSpeedStaysBelowOneMicronPerSecond) {
 }
 
 INSTANTIATE_TEST_SUITE_P(IceRest, SheetAtRest, ::testing::Values(0.0, 0.05));
+
+// The random packing (docs/model.md#packing) at rest: each sphere at its own floating height,
+// so the bonds are not horizontal, and its bonds across gaps turn the spheres on arms up to
+// 2 r. Nothing is preloaded at t = 0 and the sheet must stay at rest to rounding: at the
+// spring-only step (before the bond dashpot limit of docs/model.md#time-step) the
+// rotational dashpot mode of the long-armed spheres grew from 1e-19 m/s to 1-6 m/s within
+// 500 steps. Spread 0 (equal radii) and the default spread, three seeds each, 1e4 steps.
+class RandomSheetAtRest : public ::testing::TestWithParam<std::tuple<double, int>> {};
+
+TEST_P(RandomSheetAtRest, MaxSpeedStaysAtRoundingLevel) {
+  IceParams p;
+  p.packing = Packing::Random;
+  p.size_spread = std::get<0>(GetParam());
+  p.seed = static_cast<std::uint64_t>(std::get<1>(GetParam()));
+  IceSolver ice(p, smallSheet(p, 20.0, 10.0));
+  ice.setThreads(2);
+  const TimeStepLimit limit = ice.stableTimeStep();
+  const double dt = limit.dt;
+  std::vector<BondBreak> br;
+  for (int k = 0; k < 10000; ++k) ice.step(dt, k * dt, br);
+  double vmax = 0.0, wmax = 0.0;
+  for (std::uint32_t i = 0; i < ice.particles().size(); ++i) {
+    vmax = std::max(vmax, ice.state().velocity[i].norm());
+    wmax = std::max(wmax, ice.state().angular_velocity[i].norm());
+  }
+  std::printf(
+      "[measured] random sheet at rest (spread %.2f, seed %d): dt %.3e s (%s), max speed "
+      "%.3e m/s, max spin %.3e rad/s after 1e4 steps\n",
+      p.size_spread, std::get<1>(GetParam()), dt, limit.spring.c_str(), vmax, wmax);
+  EXPECT_LT(vmax, 1e-9);
+  EXPECT_LT(wmax, 1e-9);
+  EXPECT_TRUE(br.empty());
+  EXPECT_TRUE(ice.check().ok);
+}
+
+INSTANTIATE_TEST_SUITE_P(IceRest, RandomSheetAtRest,
+                         ::testing::Combine(::testing::Values(0.0, 0.1),
+                                            ::testing::Values(1, 2, 3)));
 
 TEST(IceConservation, InternalForcesBalanceEveryStep) {
   IceParams p;

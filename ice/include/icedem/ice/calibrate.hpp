@@ -38,10 +38,20 @@
 // the run stops when, after a bond failure, the load falls below (1 - drop_fraction)·F_max
 // (after a compressive failure the rubble between the platens would carry ever more load
 // through contacts, so the later maxima are not the strength).
+//
+// Cut (a random packing, an angle, or a set width): a sheet larger than the specimen's
+// rotated bounding box by two diameters on every side is generated with the case's packing
+// and seed; the spheres wholly inside the specimen rectangle, whose axis is at `angle_deg`
+// to the sheet's x, are kept with the bonds between them, and the specimen is turned into
+// its own frame (axis along x). Rig: bending: loader = the spheres within d/4 of midspan
+// (z prescribed, x and rotation free: no mirror symmetry makes holding them exact),
+// supports = those within d/4 of the support lines (z held); compression: the spheres within d/2 of
+// each end are the platens (prescribed, bonded to the block). b = the cut width.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -65,9 +75,15 @@ struct CalibrationOptions {
   double compression_length_over_width = 2.0;  ///< block length / width
   int compression_rows_per_layer = 4;          ///< block width in rows (× layers if scaled)
   double loading_periods = 20.0;               ///< time to the estimated failure, in lowest periods
-  double drop_fraction = 0.1;      ///< F_max = peak before the first drop below (1 - drop) F_max
-                                   ///< after a bond failure; the run stops there
-  double max_overload = 30.0;      ///< give up at this multiple of the estimated failure deflection
+  double drop_fraction = 0.1;  ///< F_max = peak before the first drop below (1 - drop) F_max
+                               ///< after a bond failure; the run stops there
+  double max_overload = 30.0;  ///< give up at this multiple of the estimated failure deflection
+  /// Specimen axis at this angle to the sheet's x, degrees (docs/calibration.md, `--angle`).
+  double angle_deg = 0.0;
+  /// Specimen width b, m. NaN: the hexagonal rows rule above for the lattice at 0°, else
+  /// kCutWidthOverThickness · h. A set width, a random packing or an angle ≠ 0 cut the
+  /// specimen out of a larger generated sheet (file header, "Cut").
+  double width = std::numeric_limits<double>::quiet_NaN();
   int threads = 1;                 ///< solver threads
   std::size_t curve_points = 200;  ///< samples kept of the load-deflection curve
 };
@@ -90,7 +106,12 @@ struct CalibrationGeometry {
   double lowest_period = 0.0;  ///< s, the estimate the speed is scaled with
   double time_step = 0.0;      ///< s, [4], [5]
   std::uint64_t steps = 0;     ///< steps run
+  double angle_deg = 0.0;      ///< specimen axis to the sheet's x
 };
+
+/// Default specimen width of a cut specimen, in thicknesses (b = 10 h: about 18 mean
+/// diameters of a random packing, so that one weak bond does not decide σ_f).
+inline constexpr double kCutWidthOverThickness = 10.0;
 
 struct CalibrationResult {
   StrengthTest test = StrengthTest::Flexural;

@@ -76,15 +76,27 @@ struct WaterParams {
   double flooding_speed_factor = 1.0;
 };
 
+/// How the sheet's spheres are placed (docs/model.md#packing).
+enum class Packing : std::uint8_t {
+  Random,    ///< disordered, isotropic: relaxed disc packing, Delaunay bonds (one layer)
+  Hexagonal  ///< close-packed rows along x, `layers` ABAB layers
+};
+
 struct IceParams {
   // The sheet occupies x in [0, L], y in [-B/2, B/2] (docs/model.md#conventions).
-  double length = 200.0;     ///< L, m
-  double width = 80.0;       ///< B, m
-  double thickness = 0.6;    ///< H, m
-  double density = 970.0;    ///< rho_i, kg/m^3
-  int layers = 1;            ///< 1: one layer, d = H; n: n close-packed layers, d = H/n
+  double length = 200.0;   ///< L, m
+  double width = 80.0;     ///< B, m
+  double thickness = 0.6;  ///< H, m
+  double density = 970.0;  ///< rho_i, kg/m^3
+  int layers = 1;          ///< 1: one layer, d = H; n: n close-packed layers, d = H/n
+  /// ice.packing (docs/model.md#packing, docs/model.md#packing). Hexagonal by default for
+  /// now: the random packing is opt-in (docs/model.md#random-packing-status).
+  Packing packing = Packing::Hexagonal;
+  /// Random packing: radii uniform in r̄ [1 − spread, 1 + spread] (docs/model.md#packing);
+  /// the hexagonal lattice ignores it.
+  double size_spread = 0.1;
   double size_jitter = 0.0;  ///< radii r*(1 - jitter*U[0,1)), seeded; 0 = uniform lattice
-  std::uint64_t seed = 1;    ///< seed of the jitter generator
+  std::uint64_t seed = 1;    ///< seed of the packing and the jitter generator
   double gravity = 9.81;     ///< g, m/s^2, downward; 0 switches gravity off (tests)
 
   ContactLaw contact;

@@ -91,13 +91,23 @@
 
 namespace icedem::ice {
 
-/// Result of stableTimeStep: Δt = step_fraction · T_bc of [4] for the stiffest spring.
+/// Result of stableTimeStep: Δt = min(step_fraction · T_bc of [4] for the stiffest spring,
+/// the bond dashpot limit dashpot_dt) (docs/model.md#time-step).
 struct TimeStepLimit {
   double dt = 0.0;         ///< s
   double t_bc = 0.0;       ///< s, contact duration [4]
   double stiffness = 0.0;  ///< N/m, the stiffest spring K
   std::string spring;      ///< "bond normal", "contact normal", "boundary vertical", ...
+  /// s, κ_d · min over free particles of m_i / C_t,i and I_i / C_r,i, the sums of the bond
+  /// dashpots on particle i (C_r,i with each shear dashpot's lever arm l_i²), κ_d =
+  /// kDashpotStepFactor; +inf without bonds. dt is below it; when it sets dt, spring names it.
+  double dashpot_dt = 0.0;
 };
+
+/// κ_d of TimeStepLimit::dashpot_dt: the largest γ_i Δt of a particle's own bond dashpots
+/// (γ = C/m, C/I) allowed. The explicit dashpot of a random sheet's long-armed rotation
+/// diverges from γ_i Δt ≈ 0.8 (measured, docs/model.md#time-step).
+inline constexpr double kDashpotStepFactor = 0.6;
 
 /// Status of check(): ok, or the first offending particle and why.
 struct StepCheck {
