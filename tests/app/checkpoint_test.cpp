@@ -33,7 +33,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::ScratchDir;
-using testing::tinyCase;
+
+/// The tiny case (test_util.hpp) with a soft sheet, ice.young_modulus = 0.46 GPa: these tests
+/// check the checkpoint machinery, not the ice, and the default E = 3 GPa would make every run
+/// 2.6x as many steps (docs/model.md#time-step). The derivation of the bonds still runs.
+std::string tinyCase() {
+  std::string text = testing::tinyCase();
+  text.insert(text.find("[ice]\n") + 6, "young_modulus = 4.6e8\n");
+  return text;
+}
 
 /// The tiny case with `travel` metres of travel (default 3 m; 2 m, 1 s, in a sanitizer build,
 /// ~10x slower), so that it breaks ice and has several load intervals, snapshots and fracture

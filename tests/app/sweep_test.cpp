@@ -37,7 +37,11 @@ using testing::ScratchDir;
 
 /// The shared tiny case with its steady window inside the short travel.
 std::string tinyCase() {
-  return testing::tinyCase("[analysis]\nsteady_start = 0.3\nsteady_end = 1.2\n");
+  // A soft sheet (ice.young_modulus = 0.46 GPa): these tests check the sweep machinery, and the
+  // default E = 3 GPa would make every point 2.6x as many steps (docs/model.md#time-step).
+  std::string text = testing::tinyCase("[analysis]\nsteady_start = 0.3\nsteady_end = 1.2\n");
+  text.insert(text.find("[ice]\n") + 6, "young_modulus = 4.6e8\n");
+  return text;
 }
 
 std::string readText(const fs::path& p) {
