@@ -11,23 +11,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "split_mix.hpp"
+
 namespace icedem::ice::detail {
 
 namespace {
 
 using Vec2 = Eigen::Vector2d;
-
-/// splitmix64, as the lattice's jitter (portable: std:: distributions differ by library).
-struct SplitMix {
-  std::uint64_t s;
-  double uniform() {  // [0, 1)
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-};
 
 /// Uniform cell grid over the rectangle, rebuilt by counting sort (cells of size h).
 struct DiscGrid {

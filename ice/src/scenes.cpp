@@ -8,22 +8,13 @@
 #include "icedem/ice/laws.hpp"
 #include "icedem/ice/neighbours.hpp"
 #include "random_packing.hpp"
+#include "split_mix.hpp"
 
 namespace icedem::ice {
 
 namespace {
 
-/// splitmix64: a portable seeded stream (std:: distributions differ between libraries).
-struct SplitMix {
-  std::uint64_t s;
-  double uniform() {  // [0, 1)
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-};
+using detail::SplitMix;
 
 bool isHeld(const IceParams& p, const Vec3& x, double width) {
   const double w = width * (1.0 + 1e-9) + 1e-12;
