@@ -112,11 +112,14 @@ struct StepAllocations {
   double travel = 0.0;
 };
 
-/// Builds the tiny case (with `extra` keys), warms up, then counts over `steps` steps.
-StepAllocations countStepAllocations(const std::string& extra, int threads, long warmup,
-                                     long steps) {
+/// Builds the tiny case (with `extra` tables and `ship_keys` in its [ship] table), warms up,
+/// then counts over `steps` steps.
+StepAllocations countStepAllocations(const std::string& extra, int threads, long warmup, long steps,
+                                     const std::string& ship_keys = "") {
   ScratchDir dir;
-  const auto file = dir.write("tiny.toml", tinyCase(extra));
+  std::string text = tinyCase(extra);
+  text.insert(text.find("[ship]\n") + 7, ship_keys);
+  const auto file = dir.write("tiny.toml", text);
   const CaseConfig config = loadCase(file, {});
   RunOptions options;
   options.output_dir = dir / "out";
@@ -173,6 +176,20 @@ TEST(StepAllocations, NoneInTheStepWithSleepingOn) {
         threads, r.allocations, r.min_awake, r.particles);
     EXPECT_EQ(r.allocations, 0) << threads << " thread(s)";
     EXPECT_LT(r.min_awake, r.particles);  // sleeping was exercised
+  }
+}
+
+TEST(StepAllocations, NoneInTheStepOfAFreeShip) {
+  // A free-floating ship (all six DOFs; docs/free-ship.md): its hydrostatics and integrator
+  // run in every step.
+  const std::string free_ship =
+      "motion = \"free\"\nthrust.bollard_pull = 2e4\nthrust.open_water_speed = 2.0\n";
+  for (const int threads : {1, 2}) {
+    const StepAllocations r =
+        countStepAllocations("[time]\nend = 10.0\n", threads, 1500, 3000, free_ship);
+    std::printf("[measured] free ship, %d thread(s): %ld allocations in 3000 steps\n", threads,
+                r.allocations);
+    EXPECT_EQ(r.allocations, 0) << threads << " thread(s)";
   }
 }
 

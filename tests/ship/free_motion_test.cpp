@@ -6,8 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "icedem/ship/hull_loader.hpp"
 #include "test_meshes.hpp"
@@ -85,6 +90,120 @@ TEST(Hydrostatics, BoxUprightAndHeeledExact) {
   const Vector3d b_body = q.conjugate() * t.centroid;
   EXPECT_NEAR(b_body.y(), -kB * kB / (12.0 * kT) * std::tan(phi), 1e-9);
   EXPECT_NEAR(b_body.z(), -kT / 2 + kB * kB / (24.0 * kT) * std::tan(phi) * std::tan(phi), 1e-9);
+}
+
+/// Largest |fast - clip| / max(|clip|, scale) of the Submerged fields, scale the field's size
+/// for the whole hull; the centroids as first moments V (c - p) and A_wp (f - p): the division
+/// by a small V or A_wp amplifies the rounding of both paths alike.
+struct FastPathError {
+  double volume = 0.0, moment = 0.0, waterplane = 0.0, waterplane_moment = 0.0, inertia = 0.0,
+         wetted = 0.0;
+};
+
+double relativeError(double fast, double clip, double scale) {
+  return std::abs(fast - clip) / std::max(std::abs(clip), scale);
+}
+
+// The fast path of HullHydrostatics::submerged (body-frame sums of the triangles wholly below
+// the plane, docs/free-ship.md#cost-of-the-hydrostatics) against clipping every triangle, over
+// random poses of the box and the demo hull: any heel (to 100 deg), trim (to 30 deg), yaw,
+// heave from dry to wholly submerged, so that the keel and the deck cross the waterline.
+TEST(Hydrostatics, FastPathEqualsClippingEveryTriangle) {
+  MeshOptions o;
+  o.units = "ft";
+  o.draught = 0.7;
+  const std::vector<std::pair<const char*, TriangleMesh>> hulls = {
+      {"box", box()},
+      {"demo",
+       loadHull(std::filesystem::path(ICEDEM_SOURCE_DIR) / "assets/hulls/demo_icebreaker.obj", o)
+           .mesh}};
+  for (const auto& [name, mesh] : hulls) {
+    const HullHydrostatics h(mesh);
+    double zmin = INFINITY, zmax = -INFINITY, extent = 0.0;
+    for (const auto& v : mesh.vertices) {
+      zmin = std::min(zmin, v.z());
+      zmax = std::max(zmax, v.z());
+      extent = std::max(extent, v.norm());
+    }
+    const Submerged all =
+        h.submergedByClipping(Vector3d(0.0, 0.0, -2.0 * extent), Quaterniond::Identity(), 0.0);
+    const double area = extent * extent;  // scale of A_wp
+    std::mt19937_64 rng(25);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    FastPathError e;
+    int deck_crossing = 0, keel_crossing = 0, dry = 0, sunk = 0;
+    std::size_t clipped = 0;
+    const int poses = 2000;
+    for (int k = 0; k < poses; ++k) {
+      const Quaterniond q(Eigen::AngleAxisd(kPi * u(rng), Vector3d::UnitZ()) *
+                          heelTrim(100.0 * u(rng), 30.0 * u(rng)));
+      const Vector3d p(extent * u(rng), extent * u(rng), 1.2 * extent * u(rng));
+      const double water_z = 0.1 * extent * u(rng);
+      const Submerged f = h.submerged(p, q, water_z);
+      clipped += h.lastClippedTriangles();
+      const Submerged c = h.submergedByClipping(p, q, water_z);
+      // Which of the deck (z = zmax) and the keel (z = zmin) cross the waterline.
+      int deck[2] = {0, 0}, keel[2] = {0, 0};
+      for (const auto& v : mesh.vertices) {
+        const bool wet = (q * v + p).z() < water_z;
+        if (v.z() == zmax) ++deck[wet];
+        if (v.z() == zmin) ++keel[wet];
+      }
+      deck_crossing += deck[0] > 0 && deck[1] > 0;
+      keel_crossing += keel[0] > 0 && keel[1] > 0;
+      dry += c.volume == 0.0;
+      sunk += c.volume > (1.0 - 1e-12) * all.volume;
+
+      e.volume = std::max(e.volume, relativeError(f.volume, c.volume, all.volume));
+      e.wetted = std::max(e.wetted, relativeError(f.wetted_area, c.wetted_area, all.wetted_area));
+      e.waterplane =
+          std::max(e.waterplane, relativeError(f.waterplane_area, c.waterplane_area, area));
+      for (int i = 0; i < 3; ++i)
+        e.moment = std::max(e.moment,
+                            relativeError(f.volume * (f.centroid[i] - p[i]),
+                                          c.volume * (c.centroid[i] - p[i]), all.volume * extent));
+      if (c.waterplane_area > 1e-6 * area)  // else no waterplane: flotation and inertia unset
+        for (int i = 0; i < 2; ++i) {
+          e.waterplane_moment =
+              std::max(e.waterplane_moment,
+                       relativeError(f.waterplane_area * (f.flotation[i] - p[i]),
+                                     c.waterplane_area * (c.flotation[i] - p[i]), area * extent));
+          for (int j = 0; j < 2; ++j)
+            e.inertia = std::max(e.inertia, relativeError(f.waterplane_inertia(i, j),
+                                                          c.waterplane_inertia(i, j), area * area));
+        }
+    }
+    std::printf(
+        "[measured] %s (%zu triangles): %d poses, deck crossing %d, keel crossing %d, dry %d, "
+        "sunk %d; %.1f triangles clipped per pose; largest relative differences: volume %.1e, "
+        "moment %.1e, waterplane %.1e, its moment %.1e, inertia %.1e, wetted %.1e\n",
+        name, mesh.triangles.size(), poses, deck_crossing, keel_crossing, dry, sunk,
+        static_cast<double>(clipped) / poses, e.volume, e.moment, e.waterplane, e.waterplane_moment,
+        e.inertia, e.wetted);
+    EXPECT_GT(deck_crossing, poses / 20) << name;
+    EXPECT_GT(keel_crossing, poses / 20) << name;
+    EXPECT_GT(dry, 0) << name;
+    EXPECT_GT(sunk, 0) << name;
+    for (const double err :
+         {e.volume, e.moment, e.waterplane, e.waterplane_moment, e.inertia, e.wetted})
+      EXPECT_LT(err, 1e-12) << name;
+  }
+}
+
+// At the draught, upright, the fast path moves and clips only the triangles near the waterline.
+TEST(Hydrostatics, FastPathClipsOnlyNearTheWaterline) {
+  MeshOptions o;
+  o.units = "ft";
+  o.draught = 0.7;
+  const TriangleMesh mesh =
+      loadHull(std::filesystem::path(ICEDEM_SOURCE_DIR) / "assets/hulls/demo_icebreaker.obj", o)
+          .mesh;
+  const HullHydrostatics h(mesh);
+  const Submerged s = h.submerged(Vector3d::Zero(), heelTrim(1.0, 0.5), 0.0);
+  std::printf("[measured] demo hull at its draught: %zu of %zu triangles clipped\n",
+              h.lastClippedTriangles(), mesh.triangles.size());
+  EXPECT_GT(s.volume, 0.0);
+  EXPECT_LT(h.lastClippedTriangles(), mesh.triangles.size() / 4);
 }
 
 // GM of the box by hand: KB + BM - KG = T/2 + B^2 / (12 T) - 0.6 D; from the mesh twice: the

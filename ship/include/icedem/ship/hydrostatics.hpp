@@ -12,11 +12,20 @@
 // through the waterplane or zero divergence, so only the hull pieces contribute). The
 // buoyancy is rho_w g V upward through the centre of buoyancy (x_B, y_B, z_B).
 //
-// No allocation after construction: the world-frame copy of the vertices is reused.
+// The fast path (docs/free-ship.md#cost-of-the-hydrostatics): a triangle entirely below the
+// plane contributes closed forms that are polynomials in the pose, so sums over groups of
+// triangles are precomputed in the body frame (a bounding-box tree) and turned into the world
+// terms once per call; only the triangles of groups that may straddle the plane are moved and
+// clipped. Same terms as clipping every triangle, up to rounding (tested).
+//
+// No allocation after construction.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <vector>
 
 #include "icedem/ship/mesh.hpp"
 
@@ -40,15 +49,50 @@ class HullHydrostatics {
   explicit HullHydrostatics(const TriangleMesh& body_mesh);
 
   /// The hull with its body frame at `position`, turned by `orientation` (body -> world),
-  /// clipped at the still-water plane z = water_z.
+  /// clipped at the still-water plane z = water_z. Fast path: whole groups of triangles
+  /// below or above the plane are taken from the body-frame sums.
   Submerged submerged(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
                       double water_z) const;
 
+  /// The same by moving and clipping every triangle (the reference of the fast path).
+  Submerged submergedByClipping(const Eigen::Vector3d& position,
+                                const Eigen::Quaterniond& orientation, double water_z) const;
+
   const TriangleMesh& bodyMesh() const { return body_; }
 
+  /// Triangles moved and clipped by the last submerged() call (for tests and profiles).
+  std::size_t lastClippedTriangles() const { return last_clipped_; }
+
+  /// Sums over a set of triangles, body frame b (vertices b_0, b_1, b_2): n A, with the
+  /// vertex sum s = sum b_i and M = sum b_i b_i^T + s s^T: sum (n A) s^T, sum (n A)_m M
+  /// (m = x, y, z), and sum A.
+  struct TriangleSums {
+    Eigen::Vector3d n_area = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d n_area_s = Eigen::Matrix3d::Zero();
+    std::array<Eigen::Matrix3d, 3> n_area_m{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
+                                            Eigen::Matrix3d::Zero()};
+    double area = 0.0;
+    void add(const TriangleSums& o);
+  };
+
  private:
+  /// A node of the tree: a body-frame box around its triangles [first, first + count) of
+  /// tri_, their sums, and (inner nodes) the second child (the first is the next node).
+  struct Node {
+    Eigen::Vector3d centre, half;
+    TriangleSums sums;
+    std::uint32_t first = 0, count = 0, second = 0;
+    bool leaf = false;
+  };
+  std::uint32_t build(std::vector<std::uint32_t>& order, std::uint32_t first, std::uint32_t count,
+                      int depth);
+
   TriangleMesh body_;
-  mutable TriangleMesh world_;  ///< same triangles, vertices moved by the last pose
+  mutable TriangleMesh world_;                       ///< submergedByClipping: the moved vertices
+  std::vector<std::array<Eigen::Vector3d, 3>> tri_;  ///< body-frame triangles, tree order
+  std::vector<Node> nodes_;                          ///< depth first, root at 0
+  double extent_ = 0.0;                              ///< m, largest |body coordinate|
+  mutable std::size_t last_clipped_ = 0;
 };
 
 }  // namespace icedem::ship
