@@ -24,6 +24,9 @@ import os
 import subprocess
 import sys
 
+import h5py
+import numpy as np
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -51,6 +54,16 @@ def run(icedem, case, run_dir, overrides, threads):
 def summary(run_dir):
     with open(os.path.join(run_dir, "summary.json")) as f:
         return json.load(f)
+
+
+def window_motion(run_dir, start, end):
+    """Speed (m/s) at the steady window's start and end travel, and its duration (s)."""
+    with h5py.File(os.path.join(run_dir, "results.h5"), "r") as f:
+        d = f["ship/distance"][:]
+        t = f["ship/time"][:]
+        v = f["ship/velocity"][:, 0]
+    return (float(np.interp(start, d, v)), float(np.interp(end, d, v)),
+            float(np.interp(end, d, t) - np.interp(start, d, t)))
 
 
 def main():
@@ -86,6 +99,8 @@ def main():
     r_free = free["steady"]["mean_resistance"]
     spread = max(means) - min(means)
     passed = r_free is not None and abs(r_free - means[0]) <= spread
+    st = free["steady"]
+    v0, v1, dt = window_motion(free_dir, st["start_distance"], st["end_distance"])
     result = {
         "check": "|R_free - R_seed1| <= max(R_seed) - min(R_seed) (steady mean resistance)",
         "passed": passed,
@@ -96,6 +111,12 @@ def main():
         "prescribed_speed": speed,
         "free_mean_speed": free.get("ship", {}).get("mean_speed"),
         "free_min_speed": free.get("ship", {}).get("min_speed"),
+        "free_window_speeds": [v0, v1],
+        "free_window_duration": dt,
+        "free_implied_surge_inertia": (r_bar - r_free) * dt / (v1 - v0)
+        if r_free is not None and v1 != v0 else None,
+        "displacement_mass": free["hull"]["displacement_mass"],
+        "git_commit": free.get("git_commit"),
     }
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "free_surge.json"), "w") as f:
