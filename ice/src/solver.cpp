@@ -88,6 +88,17 @@ void IceSolver::initialise(Scene scene) {
     }
     inv_cell_size_[i] = 1.0 / std::sqrt(cell_area_[i]);
   }
+  // The sealed particle's prism (docs/model.md#sealed-floating-sheet): it floats where the scene
+  // put it at rest, and displaces A_c more per metre below that. A particle dry at rest (upper
+  // layers of a layered sheet) has no prism (NaN: the column rule applies to it).
+  sealed_base_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double z_rest = model_.rest_position[i].z();
+    const double s_rest = law::immersedDepth(z_rest, model_.radius[i], params_.water.surface_z);
+    sealed_base_[i] = s_rest > 0.0
+                          ? law::capVolume(s_rest, model_.radius[i]) + cell_area_[i] * z_rest
+                          : std::numeric_limits<double>::quiet_NaN();
+  }
   // docs/model.md#sealed-floating-sheet: the scene's free edges are flooded; everything is with the
   // sealed model off.
   if (!params_.water.sealed_sheet) {
@@ -115,6 +126,13 @@ void IceSolver::initialise(Scene scene) {
   for (std::uint32_t i = 0; i < n; ++i)
     if (model_.flags[i] & kBoundary) boundary_ids_.push_back(i);
   buildBonds(std::move(scene.bonds));
+  // A particle without bonds is no part of a sheet: water reaches its top from every side.
+  if (params_.water.sealed_sheet) {
+    std::vector<std::uint8_t> bonded(n, 0);
+    for (const auto& [i, j] : bond_model_.pairs) bonded[i] = bonded[j] = 1;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (!bonded[i]) flood_.flooded[i] = 1;
+  }
   setThreads(0);
   sleep_.awake.assign(n, 1);
   sleep_.quiet_time.assign(n, 0.0);

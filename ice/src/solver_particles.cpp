@@ -1,5 +1,6 @@
 // IceSolver's per-particle stages (solver.hpp): water (gravity, buoyancy, the sealed sheet and
 // its flooding, drag), the held edges, and the leapfrog integration.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <sstream>
@@ -57,9 +58,10 @@ bool IceSolver::floodedNeighbour(std::uint32_t i) const {
 // Water and gravity (docs/model.md#buoyancy, #sealed-floating-sheet, #drag).
 // Reads: positions, velocities, angular velocities, radii, masses, cell areas, flood flags.
 // Adds into force/torque:
-//   gravity -m g ẑ; buoyancy ρ_w g V(s) ẑ through the centre; a sealed particle whose
-//   top is below the water, Δz = z_w - (z_c + r) > 0, also displaces the column above it:
-//   + ρ_w g A_c Δz ẑ;
+//   gravity -m g ẑ; buoyancy ρ_w g V(s) ẑ through the centre (flooded particles); a sealed
+//   particle in the water (s > 0) displaces its cell's prism instead,
+//   ρ_w g max(0, V(s_rest) + A_c (z_rest - z_c)) ẑ (water.sealed_foundation = "winkler"), or the
+//   column above its top, ρ_w g (V(s) + A_c max(0, Δz)) ẑ with Δz = z_w - (z_c + r) ("column");
 //   drag -½ C_d ρ_w A_p |u| u, u = v - v_w, A_p = law::projectedArea [3];
 //   rotational drag -½ C_m ρ_w r⁵ |ω| ω scaled by the immersed volume fraction V/V_sphere
 //   (a dry sphere feels no water; docs/model.md#drag).
@@ -84,6 +86,8 @@ void IceSolver::computeWater() {
   const double* mass = model_.mass.data();
   const double* cell = cell_area_.data();
   const double* inv_size = inv_cell_size_.data();
+  const double* base = sealed_base_.data();
+  const bool winkler = wp.sealed_foundation == SealedFoundation::Winkler;
   const std::uint8_t* flooded = flood_.flooded.data();
   double* progress = flood_.progress.data();
   const double front = wp.flooding_speed_factor * dt_prev_;  // C Δt: c Δt = C Δt √(g Δz)
@@ -101,8 +105,10 @@ void IceSolver::computeWater() {
     double displaced = vol;
     if (!flooded[i]) {
       const double dz = wp.surface_z - (x[i].z() + r);  // still water over the top, m
+      const bool prism = winkler && !std::isnan(base[i]);
+      if (prism) displaced = std::max(0.0, base[i] - cell[i] * x[i].z());  // the cell's prism
       if (dz > 0.0) {
-        displaced += cell[i] * dz;  // the sealed column
+        if (!prism) displaced += cell[i] * dz;  // the column above the top
         if (floodedNeighbour(static_cast<std::uint32_t>(i))) {
           progress[i] += front * std::sqrt(g * dz) * inv_size[i];
           if (progress[i] >= 1.0) any_front.store(true, std::memory_order_relaxed);

@@ -417,6 +417,32 @@ std::vector<Entry> buildSchema() {
       "intact sheet keeps the Winkler support rho_w g of a floating plate (default true); false: "
       "sphere buoyancy only (docs/model.md#buoyancy), the earlier model",
       [](auto& c) -> auto& { return c.ice.water.sealed_sheet; }));
+  {
+    // A choice stored as ice::SealedFoundation.
+    Entry e;
+    e.key = {"water.sealed_foundation",
+             KeyType::Choice,
+             "",
+             "",
+             "\"winkler\" | \"column\"",
+             "what a sealed particle in the water displaces (docs/model.md#sealed-floating-sheet): "
+             "\"winkler\" its cell's prism, V(s_rest) + A_c (z_rest - z_c), the floating plate's "
+             "foundation rho_w g per area for every deflection from rest (default); \"column\" the "
+             "sphere's cap plus the column A_c max(0, z_w - z_top) above its top only (softer "
+             "until the top is under water); ignored with water.sealed_sheet = false"};
+    e.choices = {"winkler", "column"};
+    e.default_value = std::string("winkler");
+    e.get = [](const C& c) {
+      return Value(std::string(
+          c.ice.water.sealed_foundation == ice::SealedFoundation::Winkler ? "winkler" : "column"));
+    };
+    e.set = [](C& c, const Value& v) {
+      c.ice.water.sealed_foundation = std::get<std::string>(v) == "winkler"
+                                          ? ice::SealedFoundation::Winkler
+                                          : ice::SealedFoundation::Column;
+    };
+    s.push_back(std::move(e));
+  }
   s.push_back(real(
       "water.flooding_speed_factor", "", 1.0, kPositive,
       "C of the flooding front speed c = C sqrt(g dz), dz the depth of still water over the top "

@@ -5,6 +5,7 @@
 // sleeping path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -15,11 +16,11 @@ using namespace icedem::ice;
 
 namespace {
 
-/// Two bonded spheres at x = 0 and x = 2r, centres at z (tops z + r), cell area `area` each.
+/// Two bonded spheres at x = 0 and x = 2r, centres at z (tops z + r), cell area `area` each; at
+/// rest (rest_position) their centres are at the water level z_w = 0, half immersed.
 Scene pair(const IceParams& p, double z, double area) {
   Scene s = chain(p, 2, 0.3);
   for (auto& x : s.state.position) x.z() = z;
-  s.model.rest_position = s.state.position;
   s.cell_area.assign(2, area);
   return s;
 }
@@ -33,9 +34,30 @@ double buoyancyOf(IceSolver& ice, std::uint32_t i) {
 
 }  // namespace
 
-TEST(Flooding, SealedParticleUnderWaterDisplacesItsColumn) {
+// The sealed prism (water.sealed_foundation = "winkler"): ρ_w g max(0, V(s_rest) + A_c (z_rest -
+// z)) with the pair at rest half immersed (V(s_rest) = V/2, z_rest = 0), below rest, above it and
+// lifted out of the water; flooded, the sphere's ρ_w g V(s).
+TEST(Flooding, SealedParticleDisplacesItsCellsPrism) {
   IceParams p;
   p.water.drag_coefficient = p.water.rotational_drag_coefficient = 0.0;
+  const double r = 0.3, area = 0.35;
+  const double rho_g = p.water.density * p.gravity;
+  const double v = 4.0 / 3.0 * M_PI * r * r * r;
+  for (const double z : {-1.3, -0.1, 0.0, 0.1, 0.25}) {
+    IceSolver ice(p, pair(p, z, area));
+    const double prism = std::max(0.0, 0.5 * v + area * (0.0 - z));
+    EXPECT_NEAR(buoyancyOf(ice, 0), rho_g * prism, 1e-9) << "z = " << z;
+    ice.flood(0);
+    EXPECT_NEAR(buoyancyOf(ice, 0), rho_g * law::capVolume(law::immersedDepth(z, r, 0.0), r), 1e-9)
+        << "z = " << z;
+  }
+}
+
+// The column rule (water.sealed_foundation = "column"): ρ_w g (V(s) + A_c max(0, z_w - z_top)).
+TEST(Flooding, ColumnRuleDisplacesTheColumnAboveASubmergedTop) {
+  IceParams p;
+  p.water.drag_coefficient = p.water.rotational_drag_coefficient = 0.0;
+  p.water.sealed_foundation = SealedFoundation::Column;
   const double z = -1.3, r = 0.3, area = 0.35;  // top 1.0 m under water
   IceSolver ice(p, pair(p, z, area));
   const double rho_g = p.water.density * p.gravity;
@@ -147,7 +169,8 @@ TEST(Flooding, SubmergedSheetFloodsBitwiseTheSameOnOneAndTwoThreads) {
 
 TEST(Flooding, SleepingSealedParticleIsWokenWhenTheWaterReachesIt) {
   IceParams p;
-  Scene s = pair(p, -0.8, 0.36);  // tops 0.5 m under water
+  Scene s = pair(p, -0.8, 0.36);             // tops 0.5 m under water
+  s.model.rest_position = s.state.position;  // at rest there: no prism load to lift it
   s.model.flags = {kFixed, 0};
   IceSolver ice(p, std::move(s));
   SleepParams sp;

@@ -23,10 +23,11 @@
 // would need the coupling's spring hand-over between neighbouring hull features replicated.
 // Ice-ice friction is on and booked.
 //
-// With the sealed floating sheet (docs/model.md#sealed-floating-sheet) the buoyancy of a
-// sealed particle includes the column over a submerged top, ρ_w g A_c Δz, and its potential
-// gains ρ_w g A_c (b − 2r)²/2 for b > 2r (buoyancyPotential's `column_area`); flooding a
-// submerged sealed particle drops that potential without work, booked as `flood_release`.
+// With the sealed floating sheet (docs/model.md#sealed-floating-sheet) a sealed particle in the
+// water displaces its cell's prism, p = max(0, V(s_rest) + A_c (z_rest − z)), and its buoyancy
+// potential is ρ_w g p²/(2 A_c) (dU/dz = −ρ_w g p), referred to the sphere's at rest
+// (sealedPotential); flooding a displaced sealed particle switches it to the sphere's potential
+// without work, the difference booked as `flood_release`.
 //
 // RunRecords: the run's own output (results.h5, summary.json): every bond break recorded
 // exactly once, a broken bond never heals, no NaN or infinity anywhere.
@@ -61,9 +62,8 @@ namespace fs = std::filesystem;
 using ice::Vec3;
 
 /// The 12 m demo boat (the 1:4 hull read in feet) entering 8 m x 5 m of 0.6 m ice at 2 m/s for
-/// 1.2 m of travel, the default random packing. Its smaller spheres' tops go under the hull, so
-/// the sealed columns carry load: booked with the buoyancy (force and potential), not left in
-/// the drag (which made the drag's work −164.3 J against its −139.1 J of dissipation before).
+/// 1.2 m of travel, the default random packing. The sealed prisms carry the sheet pushed down
+/// under the hull: booked with the buoyancy (force and potential), not left in the drag.
 constexpr const char* kCase = R"(
 [ice]
 length = 8.0
@@ -98,17 +98,26 @@ CaseConfig budgetCase(const std::vector<std::string>& overrides) {
 /// below the still water (J): ρ_w g ∫₀^b V(s) db with V the immersed cap
 /// (docs/model.md#buoyancy)
 /// (docs/model.md#buoyancy), = ρ_w g π s³ (4r − s)/12 for b in [0, 2r], linear in b beyond.
-/// column_area A_c > 0 adds the sealed sheet's water column above a submerged top,
-/// ρ_w g A_c (b − 2r)²/2 for b > 2r (docs/model.md#sealed-floating-sheet).
-double buoyancyPotential(double b, double r, double rho_g, double column_area = 0.0) {
+double buoyancyPotential(double b, double r, double rho_g) {
   const double s = std::clamp(b, 0.0, 2.0 * r);
   double u = rho_g * std::numbers::pi * s * s * s * (4.0 * r - s) / 12.0;
-  if (b > 2.0 * r) {
-    u += rho_g * 4.0 / 3.0 * std::numbers::pi * r * r * r * (b - 2.0 * r);
-    u += 0.5 * rho_g * column_area * (b - 2.0 * r) * (b - 2.0 * r);
-  }
+  if (b > 2.0 * r) u += rho_g * 4.0 / 3.0 * std::numbers::pi * r * r * r * (b - 2.0 * r);
   return u;
 }
+
+/// A sealed particle's prism (docs/model.md#sealed-floating-sheet), written here from its
+/// definition: the volume it displaces at centre height z, m³, p = max(0, V(s_rest) + A_c
+/// (z_rest − z)), and its buoyancy potential ρ_w g p²/(2 A_c) + const, the constant making it the
+/// sphere's at rest.
+struct Prism {
+  double v_rest, z_rest, area, r;
+  double displaced(double z) const { return std::max(0.0, v_rest + area * (z_rest - z)); }
+  double potential(double z, double zw, double rho_g) const {
+    const double p = displaced(z);
+    return buoyancyPotential(zw - (z_rest - r), r, rho_g) +
+           rho_g * (p * p - v_rest * v_rest) / (2.0 * area);
+  }
+};
 
 /// One hull contact of a step: sphere, welded feature, depth (m), and the depth three steps of
 /// its relative speed make (m).
@@ -164,6 +173,13 @@ Budget runBudget(const CaseConfig& c) {
 
   const ice::IceParams& p = c.ice;
   const double g = p.gravity, rho_g = p.water.density * g, zw = p.water.surface_z;
+  EXPECT_EQ(p.water.sealed_foundation, ice::SealedFoundation::Winkler);  // booked below
+  std::vector<Prism> prism(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double r = pm.radius[i], z_rest = pm.rest_position[i].z();
+    prism[i] = {ice::law::capVolume(ice::law::immersedDepth(z_rest, r, zw), r), z_rest,
+                ice.cellArea()[i], r};
+  }
   const double kn = p.contact.normal_stiffness, ks = kn / p.contact.stiffness_ratio;
   const double zeta = ice::dampingRatio(p.contact.restitution);
   const double kv = std::isnan(p.boundary.vertical_stiffness) ? kn : p.boundary.vertical_stiffness;
@@ -185,8 +201,9 @@ Budget runBudget(const CaseConfig& c) {
     for (std::uint32_t i = 0; i < n; ++i) {
       const Vec3& x = ice.state().position[i];
       grav += pm.mass[i] * g * x.z();
-      const double column = ice.floodState().flooded[i] ? 0.0 : ice.cellArea()[i];
-      buoy += buoyancyPotential(zw - (x.z() - pm.radius[i]), pm.radius[i], rho_g, column);
+      buoy += ice.floodState().flooded[i]
+                  ? buoyancyPotential(zw - (x.z() - pm.radius[i]), pm.radius[i], rho_g)
+                  : prism[i].potential(x.z(), zw, rho_g);
       if (pm.flags[i] & ice::kBoundary) {
         const double dz = x.z() - pm.rest_position[i].z();
         bound += 0.5 * kv * dz * dz;
@@ -286,15 +303,16 @@ Budget runBudget(const CaseConfig& c) {
     flooded_before = ice.floodState().flooded;  // as the water stage finds them
   };
   auto water = [&] {
-    // Gravity and buoyancy (with a sealed particle's column over a submerged top, as the step
-    // began) from their laws; the rest of the water phase is the drag.
+    // Gravity and buoyancy (a sealed particle's prism, the flags as the step began) from their
+    // laws; the rest of the water phase is the drag.
     for (std::uint32_t i = 0; i < n; ++i) {
       const double r = pm.radius[i];
       const double s = ice::law::immersedDepth(st.position[i].z(), r, zw);
-      const double over_top = std::max(0.0, zw - (st.position[i].z() + r));
-      const double column = s > 0 && !flooded_before[i] ? ice.cellArea()[i] * over_top : 0.0;
+      const double displaced = s <= 0.0            ? 0.0
+                               : flooded_before[i] ? ice::law::capVolume(s, r)
+                                                   : prism[i].displaced(st.position[i].z());
       f_law[i][kGravity] = Vec3(0, 0, -pm.mass[i] * g);
-      f_law[i][kBuoyancy] = Vec3(0, 0, rho_g * (ice::law::capVolume(s, r) + column));
+      f_law[i][kBuoyancy] = Vec3(0, 0, rho_g * displaced);
       f_law[i][kDrag] = st.force[i] - f_prev[i] - f_law[i][kGravity] - f_law[i][kBuoyancy];
       t_law[i][kGravity] = t_law[i][kBuoyancy] = Vec3::Zero();
       t_law[i][kDrag] = st.torque[i] - t_prev[i];
@@ -382,10 +400,11 @@ Budget runBudget(const CaseConfig& c) {
   auto fractured = [&] {
     for (const auto& br : breaks)
       out.released += ice::reference::bondElasticEnergy(bm, bs, br.bond);
-    for (std::uint32_t i = 0; i < n; ++i) {  // flooded in this step: its column's potential
+    for (std::uint32_t i = 0; i < n; ++i) {  // flooded in this step: prism -> sphere potential
       if (flooded_before[i] || !ice.floodState().flooded[i]) continue;
-      const double over_top = std::max(0.0, zw - (st.position[i].z() + pm.radius[i]));
-      out.flood_release += 0.5 * rho_g * ice.cellArea()[i] * over_top * over_top;
+      const double z = st.position[i].z();
+      out.flood_release += prism[i].potential(z, zw, rho_g) -
+                           buoyancyPotential(zw - (z - pm.radius[i]), pm.radius[i], rho_g);
     }
     out.breaks += breaks.size();
   };
@@ -419,7 +438,8 @@ TEST(EnergyBudget, ShipWorkEqualsEnergyChangePlusDissipation) {
   const double contacts = b.contact1 - b.contact0 + b.contact_dashpots + b.friction + b.cleared;
   const double hull = b.hull1 - b.hull0 + b.hull_dashpots - (b.hull_appeared - b.hull_vanished);
   const double boundary = b.boundary1 - b.boundary0 + b.boundary_dashpots;
-  // Flooding drops the sealed columns' potential without work: booked with the buoyancy.
+  // Flooding switches a sealed prism's potential to the sphere's without work: booked with the
+  // buoyancy.
   const double water = buoyancy + b.flood_release;
   const double total = kinetic + gravity + water + bonds + contacts + hull + boundary + b.drag;
   std::printf(

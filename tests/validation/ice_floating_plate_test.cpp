@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "icedem/ice/calibrate.hpp"
@@ -32,9 +33,12 @@ struct Calibrated {
   double strength;  ///< Pa, σ_f
 };
 
-Calibrated calibrate(const IceParams& p) {
+/// E and σ_f of the virtual three-point bending test (docs/calibration.md); `width` NaN: the
+/// default specimen (on the lattice at 0°, the 2-row beam, b = √3 h).
+Calibrated calibrate(const IceParams& p, double width = std::numeric_limits<double>::quiet_NaN()) {
   CalibrationOptions o;
   o.threads = 1;
+  o.width = width;
   const CalibrationResult r = flexuralTest(p, o);
   return {r.effective_modulus, r.strength};
 }
@@ -48,24 +52,28 @@ double freeboard(const IceParams& p, double r) {
 
 // 4.1 Hertz's infinite floating plate under a point load P (Hertz 1884; Wyman 1950):
 // w₀ = P / (8 √(D k)), D = E h³ / (12 (1 - ν²)), k = ρ_w g, ν = 0.3 (stated; ν from 0 to 0.3
-// moves w₀ by 2.4 %). E: the calibrated effective modulus of this lattice. The plate: 20 m
+// moves w₀ by 2.4 %). E: the calibrated effective modulus of this lattice, from a wide specimen
+// (b = 120 d, a plate in cylindrical bending, as for every random-packing specimen): the default
+// 2-row lattice beam has the narrow beam's modulus, 0.85 / 1.02 of a wide sheet's by the
+// lattice's beam analysis (docs/calibration.md; measured 57 against 76 MPa). The plate: 20 m
 // square (≈ 6 l_c), every edge held (no free edge: no flooding), bonds too strong to break.
 // Load: a vertical force shared by the centre sphere and its six bonded neighbours (a load
 // radius ≈ d, ≈ 0.2 l_c: the small-radius correction is < 2 %), raised in a staircase of ramps
 // 1.5 s long, each held 1.5 s; w₀ = mean centre deflection over the last 0.5 s of each hold.
 // Levels: w₀ = ½, 1, 2, 4 free-sphere freeboards f = 2r - s by the closed form.
 // Asserted, each within 10 %:
-//  * at 4 f, Hertz with k = ρ_w g: most of the load is then carried by sealed columns;
-//  * at ½ f, Hertz with the foundation of the spheres' own waterplane,
-//    k_wp = ρ_w g π (2 r s - s²) / A_c (0.44 ρ_w g for Table 1's densities): below one
-//    freeboard no top is under water, the column term is zero and the sealed sheet is the unsealed
-//    sheet (docs/model.md#limits-of-the-sealed-sheet);
-//  * water.sealed_sheet = false misses Hertz (k = ρ_w g) by more than 10 % at 2 f and 4 f.
-// Printed, not asserted: 1 f and 2 f, between the two regimes (measured 1.31 and 1.15 times
-// the k = ρ_w g closed form).
+//  * the sealed sheet (water.sealed_foundation = "winkler", the default) against Hertz with
+//    k = ρ_w g at every level: its particles displace their cell's prism, so the foundation is
+//    ρ_w g per area from rest (docs/model.md#sealed-floating-sheet);
+//  * the contrasts, which show the check can fail: "column" (the sphere's cap plus the column
+//    above its top) misses at ½ f and 1 f by more than 10 %: below one freeboard no top is under
+//    water and its foundation is the spheres' own waterplane, k_wp = ρ_w g π (2 r s - s²) / A_c
+//    (0.42 ρ_w g at rest for Table 1's densities), shrinking as the sphere sinks past its
+//    equator (docs/model.md#limits-of-the-column-rule; Hertz with k_wp at rest is printed);
+//    water.sealed_sheet = false misses Hertz at 2 f and 4 f by more than 10 %.
 TEST(FloatingPlate, HertzPointLoadOnTheSealedSheet) {
   const IceParams p0 = plateIce();
-  const Calibrated cal = calibrate(p0);
+  const Calibrated cal = calibrate(p0, 120.0 * latticeDiameter(p0));
   const double nu = 0.3;
   const double h = p0.thickness;
   const double k = p0.water.density * p0.gravity;
@@ -75,9 +83,12 @@ TEST(FloatingPlate, HertzPointLoadOnTheSealedSheet) {
   const double f = freeboard(p0, r);
   const std::vector<double> all_levels{0.5, 1.0, 2.0, 4.0};
 
-  auto measure = [&](bool sealed, const std::vector<double>& levels) {
+  enum class Water { Winkler, Column, Unsealed };
+  auto measure = [&](Water model, const std::vector<double>& levels) {
     IceParams p = p0;
-    p.water.sealed_sheet = sealed;
+    p.water.sealed_sheet = model != Water::Unsealed;
+    p.water.sealed_foundation =
+        model == Water::Column ? SealedFoundation::Column : SealedFoundation::Winkler;
     p.bond.tensile_strength = p.bond.shear_strength = 1e9;
     p.boundary.edges = {Edge::Entry, Edge::Far, Edge::Port, Edge::Starboard};
     IceSolver ice(p, smallSheet(p, 20.0, 20.0));
@@ -117,25 +128,23 @@ TEST(FloatingPlate, HertzPointLoadOnTheSealedSheet) {
       p_prev = p_goal;
     }
     EXPECT_TRUE(br.empty());
-    std::printf("[measured] %s sheet, %u particles, %u flooded\n", sealed ? "sealed" : "unsealed",
+    const char* names[] = {"sealed (winkler)", "sealed (column)", "unsealed"};
+    std::printf("[measured] %s sheet, %u particles, %u flooded\n", names[static_cast<int>(model)],
                 n, ice.floodedCount());
+    for (std::size_t q = 0; q < levels.size(); ++q)
+      std::printf("[measured] Hertz %s: w0 = %.4f m, closed form %.4f m (%.2f f), ratio %.3f\n",
+                  names[static_cast<int>(model)], w[q], levels[q] * f, levels[q],
+                  w[q] / (levels[q] * f));
     return w;
   };
   std::printf("[measured] calibrated E = %.4g Pa, l_c = %.3f m, freeboard f = %.4f m\n",
               cal.modulus, l_c, f);
-  const auto sealed = measure(true, all_levels);
-  for (std::size_t q = 0; q < all_levels.size(); ++q) {
-    const double w_ref = all_levels[q] * f;
-    std::printf("[measured] Hertz sealed: w0 = %.4f m, closed form %.4f m (%.2f f), ratio %.3f\n",
-                sealed[q], w_ref, all_levels[q], sealed[q] / w_ref);
-  }
-  const std::vector<double> open_levels{2.0, 4.0};
-  const auto open = measure(false, open_levels);
-  for (std::size_t q = 0; q < open_levels.size(); ++q) {
-    const double w_ref = open_levels[q] * f;
-    std::printf("[measured] Hertz unsealed: w0 = %.4f m, closed form %.4f m (%.2f f), ratio %.3f\n",
-                open[q], w_ref, open_levels[q], open[q] / w_ref);
-  }
+  const auto sealed = measure(Water::Winkler, all_levels);
+  for (std::size_t q = 0; q < all_levels.size(); ++q)
+    EXPECT_NEAR(sealed[q] / (all_levels[q] * f), 1.0, 0.10) << all_levels[q] << " f";
+
+  const std::vector<double> low_levels{0.5, 1.0};
+  const auto column = measure(Water::Column, low_levels);
   // The spheres' waterplane at rest against the cell (A_c = L B / N of the 20 m sheet).
   const double s_eq = law::equilibriumImmersion(r, p0.density, p0.water.density);
   const double n_sheet = static_cast<double>(smallSheet(p0, 20.0, 20.0).model.size());
@@ -144,10 +153,13 @@ TEST(FloatingPlate, HertzPointLoadOnTheSealedSheet) {
   const double w_wp = 0.5 * f / std::sqrt(wp_ratio);  // Hertz with k_wp at the ½ f load
   std::printf(
       "[measured] waterplane / cell %.3f: Hertz with k_wp at the 0.5 f load %.4f m, "
-      "measured %.4f m, ratio %.3f\n",
-      wp_ratio, w_wp, sealed[0], sealed[0] / w_wp);
-  EXPECT_NEAR(sealed[3] / (4.0 * f), 1.0, 0.10);
-  EXPECT_NEAR(sealed[0] / w_wp, 1.0, 0.10);
+      "column rule %.4f m, ratio %.3f\n",
+      wp_ratio, w_wp, column[0], column[0] / w_wp);
+  EXPECT_GT(column[0] / (0.5 * f), 1.10);
+  EXPECT_GT(column[1] / (1.0 * f), 1.10);
+
+  const std::vector<double> open_levels{2.0, 4.0};
+  const auto open = measure(Water::Unsealed, open_levels);
   EXPECT_GT(open[0] / (2.0 * f), 1.10);
   EXPECT_GT(open[1] / (4.0 * f), 1.10);
 }

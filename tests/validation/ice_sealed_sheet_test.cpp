@@ -118,7 +118,8 @@ TEST(SealedSheet, UnloadedSheetStaysAtTheFreeSphereHeightAndAtRest) {
 // bond hops from the flooded edge floods at t_k = k √A_c / c; the whole floe by
 // t* = k_max √A_c / c. Tolerance: the deepest particle is still sealed at 0.95 t* and every
 // particle is flooded at 1.05 t* (the steps quantise each hop by one Δt). Before, the plate
-// carries the sealed column Σ ρ_w g (V + A_c Δz) - m g (sealed) + Σ (ρ_w g V - m g) (flooded);
+// carries the sealed prisms Σ ρ_w g A_c (z_rest - z) (sealed: ρ_w g V(s_rest) = m g) plus
+// Σ (ρ_w g V - m g) (flooded);
 // after, only the spheres' net buoyancy Σ (ρ_w g V - m g): both within 1e-3. Establishes the
 // flooding speed and that a flooded floe is never a dry box.
 TEST(SealedSheet, FloeHeldUnderWaterFloodsAtTheFrontSpeed) {
@@ -127,11 +128,9 @@ TEST(SealedSheet, FloeHeldUnderWaterFloodsAtTheFrontSpeed) {
   p.bond.tensile_strength = p.bond.shear_strength = 1e9;  // flooding, not fracture, is tested
   Scene scene = smallSheet(p, 12.0, 12.0);
   const double r = 0.5 * latticeDiameter(p);
-  const double depth = 2.0;  // tops 2 m under water
-  for (std::uint32_t i = 0; i < scene.model.size(); ++i) {
+  const double depth = 2.0;                               // tops 2 m under water
+  for (std::uint32_t i = 0; i < scene.model.size(); ++i)  // rest: the generated floating height
     scene.state.position[i].z() = p.water.surface_z - depth - scene.model.radius[i];
-    scene.model.rest_position[i] = scene.state.position[i];
-  }
   IceSolver ice(p, std::move(scene));
   ice.setThreads(1);
   const std::uint32_t n = ice.particles().size();
@@ -148,7 +147,8 @@ TEST(SealedSheet, FloeHeldUnderWaterFloodsAtTheFrontSpeed) {
   for (std::uint32_t i = 0; i < n; ++i) {
     const double net = rho_g * v_sphere - ice.particles().mass[i] * p.gravity;
     sphere_load += net;
-    sealed_load += net + (ice.floodState().flooded[i] ? 0.0 : rho_g * a_c * depth);
+    const double below_rest = ice.particles().rest_position[i].z() - ice.state().position[i].z();
+    sealed_load += ice.floodState().flooded[i] ? net : rho_g * ice.cellArea()[i] * below_rest;
   }
 
   const double k_plate = 1e8;

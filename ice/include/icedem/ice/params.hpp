@@ -59,6 +59,12 @@ struct BoundaryParams {
   double vertical_stiffness = kUnset;  ///< k_v, N/m; unset -> the ice contact K_n
 };
 
+/// What a sealed particle displaces (docs/model.md#sealed-floating-sheet).
+enum class SealedFoundation : std::uint8_t {
+  Winkler,  ///< its cell's prism: V(s_rest) + A_c (z_rest - z_c); k = rho_w g A_c from rest
+  Column    ///< the sphere's cap plus the column above its top: V(s) + A_c max(0, z_w - z_top)
+};
+
 struct WaterParams {
   bool enabled = true;             ///< false: no buoyancy and no drag (validation tests)
   double density = 1025.0;         ///< rho_w, kg/m^3
@@ -71,6 +77,9 @@ struct WaterParams {
   /// displaces the water column above it over its plan-view cell; false: every particle is
   /// flooded from the start (sphere buoyancy only, the earlier model).
   bool sealed_sheet = true;
+  /// What a sealed particle displaces: the floating plate's Winkler foundation from rest
+  /// (default) or the column above the sphere's top only.
+  SealedFoundation sealed_foundation = SealedFoundation::Winkler;
   /// C of the flooding front speed c = C sqrt(g dz), dz the depth of still water over the top
   /// of the particle being flooded (C = 1: the shallow-water wave speed).
   double flooding_speed_factor = 1.0;

@@ -431,6 +431,9 @@ class IceSolver {
   NeighbourList neighbours_;
   std::vector<double> cell_area_;      ///< [N] m²
   std::vector<double> inv_cell_size_;  ///< [N] 1/m, 1/sqrt(A_c): front crossing rate
+  /// [N] m³, V(s_rest) + A_c z_rest: a sealed particle's prism displaces this - A_c z_c
+  /// (docs/model.md#sealed-floating-sheet); NaN for a particle dry at rest (no prism)
+  std::vector<double> sealed_base_;
   FloodState flood_;
   std::vector<std::uint32_t> boundary_ids_;  ///< [B] particles flagged kBoundary
 
