@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -78,27 +79,69 @@ DiscPacking relaxedDiscPacking(double length, double width, std::uint32_t count,
   }
   if (2.0 * r_max > std::min(length, width))
     throw std::invalid_argument("ice: the sheet is narrower than its largest particle");
-  // Stratified start: the rectangle in square blocks about kBlock mean diameters wide, each
-  // holding its share of the discs (counts differ by at most one) at uniform positions. The
-  // discs inside a block are Poisson (no preferred direction at the particle scale); the
+  // Stratified best-candidate start: the rectangle in square blocks about kBlock mean
+  // diameters wide, each holding its share of the discs (counts differ by at most one). The
   // equal counts remove the long-wavelength density fluctuations of a Poisson start, which
-  // local sweeps could only even out over O(size²) sweeps.
+  // local sweeps could only even out over O(size²) sweeps. The discs go in round by round
+  // (round k places the k-th disc of every block, the blocks in a seeded random order), each
+  // at the best of kCandidates uniform points in its block: the one farthest, surface to
+  // surface, from the discs placed so far (Mitchell's best candidate). A Poisson start leaves
+  // holes of a sphere and more that the overlap sweeps below never fill (they only push
+  // overlapping pairs apart); the best candidate is isotropic and leaves none of that size
+  // (docs/model.md#voids).
   constexpr double kBlock = 3.0;
+  constexpr int kCandidates = 16;
   const auto bx = std::max<std::int64_t>(1, std::lround(length / (kBlock * 2.0 * mean_radius)));
   const auto by = std::max<std::int64_t>(1, std::lround(width / (kBlock * 2.0 * mean_radius)));
   const std::int64_t blocks = bx * by;
-  // Block by block (memory order follows the plane); block b holds q or q + 1 discs, the
-  // `extra` larger blocks spread evenly.
+  // Block b holds discs first[b] .. first[b + 1] − 1 (memory order follows the plane), q or
+  // q + 1 of them, the `extra` larger blocks spread evenly.
   const std::int64_t q = static_cast<std::int64_t>(count) / blocks;
   const std::int64_t extra = static_cast<std::int64_t>(count) - q * blocks;
-  std::uint32_t next = 0;
-  for (std::int64_t b = 0; b < blocks; ++b) {
-    const std::int64_t in_block = q + ((b + 1) * extra / blocks - b * extra / blocks);
-    for (std::int64_t k = 0; k < in_block; ++k, ++next) {
-      const double u = (static_cast<double>(b % bx) + rng.uniform()) / static_cast<double>(bx);
-      const double v = (static_cast<double>(b / bx) + rng.uniform()) / static_cast<double>(by);
-      x[next] = Vec2(std::clamp(u * length, r[next], length - r[next]),
-                     std::clamp(-half_b + v * width, -half_b + r[next], half_b - r[next]));
+  std::vector<std::int64_t> first(static_cast<std::size_t>(blocks) + 1, 0);
+  for (std::int64_t b = 0; b < blocks; ++b)
+    first[b + 1] = first[b] + q + ((b + 1) * extra / blocks - b * extra / blocks);
+  // The discs placed so far, in cells of hc (a disc's clearance is searched over 5 x 5 cells,
+  // at least 2 hc − 2 r_max > r_max away: farther than any hole the start leaves).
+  const double hc = 2.2 * r_max;
+  const std::int64_t cnx = static_cast<std::int64_t>(length / hc) + 1;
+  const std::int64_t cny = static_cast<std::int64_t>(width / hc) + 1;
+  std::vector<std::vector<std::uint32_t>> placed(static_cast<std::size_t>(cnx * cny));
+  auto cellOf = [&](const Vec2& c) {
+    return std::pair{
+        std::clamp<std::int64_t>(static_cast<std::int64_t>(c.x() / hc), 0, cnx - 1),
+        std::clamp<std::int64_t>(static_cast<std::int64_t>((c.y() + half_b) / hc), 0, cny - 1)};
+  };
+  std::vector<std::int64_t> block_order(static_cast<std::size_t>(blocks));
+  for (std::int64_t round = 0; round <= q; ++round) {
+    std::iota(block_order.begin(), block_order.end(), std::int64_t{0});
+    for (std::int64_t k = blocks - 1; k > 0; --k)  // Fisher–Yates
+      std::swap(block_order[k],
+                block_order[static_cast<std::int64_t>(rng.uniform() * static_cast<double>(k + 1))]);
+    for (std::int64_t b : block_order) {
+      if (first[b] + round >= first[b + 1]) continue;
+      const auto i = static_cast<std::uint32_t>(first[b] + round);
+      double best = -std::numeric_limits<double>::infinity();
+      for (int t = 0; t < kCandidates; ++t) {
+        const double u = (static_cast<double>(b % bx) + rng.uniform()) / static_cast<double>(bx);
+        const double v = (static_cast<double>(b / bx) + rng.uniform()) / static_cast<double>(by);
+        const Vec2 c(std::clamp(u * length, r[i], length - r[i]),
+                     std::clamp(-half_b + v * width, -half_b + r[i], half_b - r[i]));
+        double clear = 2.0 * hc;
+        const auto [ix, iy] = cellOf(c);
+        for (std::int64_t y = std::max<std::int64_t>(iy - 2, 0); y <= std::min(iy + 2, cny - 1);
+             ++y)
+          for (std::int64_t xx = std::max<std::int64_t>(ix - 2, 0); xx <= std::min(ix + 2, cnx - 1);
+               ++xx)
+            for (std::uint32_t j : placed[static_cast<std::size_t>(y * cnx + xx)])
+              clear = std::min(clear, (c - x[j]).norm() - r[i] - r[j]);
+        if (clear > best) {
+          best = clear;
+          x[i] = c;
+        }
+      }
+      const auto [ix, iy] = cellOf(x[i]);
+      placed[static_cast<std::size_t>(iy * cnx + ix)].push_back(i);
     }
   }
 

@@ -18,7 +18,8 @@ namespace icedem::app {
 
 namespace {
 
-constexpr int kFormat = 5;  ///< bump when the test procedure changes its results
+constexpr int kFormat =
+    6;  ///< bump when the test procedure or the sheet generator changes its results
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;

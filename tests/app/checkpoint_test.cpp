@@ -149,11 +149,12 @@ RunOutcome runCase(const CaseConfig& c, const fs::path& out, int threads, long s
 }
 
 // Every loop is parallel here (RunOptions::parallel_threshold = 0), so a two-thread step has
-// a dozen fork/joins: on a loaded machine each can cost a scheduler slice. 0.5 m of travel
-// (5,315 steps, 9 broken bonds, hull contacts from step ~1,000) keeps this test short.
+// a dozen fork/joins: on a loaded machine each can cost a scheduler slice. 0.6 m of travel
+// (35,600 steps of 8.43 µs; the first bond breaks at 0.58 m, 26 by 0.6 m) keeps this test
+// short.
 TEST(Determinism, LoadsHashIsTheSameForOneAndTwoThreadsAndRepeatedRuns) {
   ScratchDir dir;
-  const CaseConfig c = loadCase(dir.write("tiny.toml", tinyCase()), {"ship.travel=0.5"});
+  const CaseConfig c = loadCase(dir.write("tiny.toml", tinyCase()), {"ship.travel=0.6"});
   const auto a = runCase(c, dir / "t1a", 1);
   runCase(c, dir / "t1b", 1);
   runCase(c, dir / "t2a", 2);

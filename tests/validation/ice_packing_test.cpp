@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numbers>
 #include <vector>
 
@@ -59,14 +60,16 @@ TEST(RandomPacking, TableOneSheetInvariants) {
   IceParams p;
   p.packing = Packing::Random;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   const Scene s = levelIceSheet(p);
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::uint32_t n = s.model.size();
   const std::uint32_t n_hex = hexagonalCount(p);
   std::printf(
       "[measured] random sheet 200 m x 80 m x 0.6 m: %u spheres (hexagonal %u), %zu bonds, "
-      "generated in %.2f s\n",
-      n, n_hex, s.bonds.size(), wall);
+      "generated in %.2f s (CPU %.2f s)\n",
+      n, n_hex, s.bonds.size(), wall, cpu);
   EXPECT_NEAR(double(n) / n_hex, 1.0, 0.03);
   EXPECT_LT(wall, 20.0);
   EXPECT_LE(worstOverlap(s), 0.0);
@@ -109,6 +112,92 @@ TEST(RandomPacking, TableOneSheetInvariants) {
                 h[b], h[b] / mean);
     EXPECT_NEAR(h[b] / mean, 1.0, 0.15) << "bin " << b;
   }
+}
+
+namespace {
+
+/// Empty space of a sheet's interior (x, y more than `margin` from the edges), sampled on a
+/// square grid of step 0.1 r̄: at each point the clearance min_i (|p − x_i| − r_i), the radius
+/// of the largest circle there that no disc enters.
+struct EmptySpace {
+  double largest = 0.0;  ///< largest clearance / r̄
+  int holes = 0;         ///< cells 2 r̄ wide holding a clearance > r̄ (a mean sphere fits)
+  int cells = 0;
+};
+
+EmptySpace emptySpace(const Scene& s, double length, double width, double margin) {
+  const std::uint32_t n = s.model.size();
+  double rbar = 0.0;
+  for (double r : s.model.radius) rbar += r / n;
+  const double cell = 2.0 * rbar, half_b = 0.5 * width;
+  const int gx = int(length / cell) + 1, gy = int(width / cell) + 1;
+  std::vector<std::vector<std::uint32_t>> grid(std::size_t(gx) * gy);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const int cx = std::min(gx - 1, int(s.state.position[i].x() / cell));
+    const int cy = std::min(gy - 1, int((s.state.position[i].y() + half_b) / cell));
+    grid[std::size_t(cy) * gx + cx].push_back(i);
+  }
+  EmptySpace out;
+  const int lo_x = int(margin / cell), hi_x = int((length - margin) / cell);
+  const int lo_y = int(margin / cell), hi_y = int((width - margin) / cell);
+  for (int cy = lo_y; cy < hi_y; ++cy)
+    for (int cx = lo_x; cx < hi_x; ++cx) {
+      double best = 0.0;
+      for (int a = 0; a < 20; ++a)
+        for (int b = 0; b < 20; ++b) {
+          const double px = (cx + (a + 0.5) / 20) * cell,
+                       py = (cy + (b + 0.5) / 20) * cell - half_b;
+          double clear = 2.0 * cell;  // the 5 x 5 cells reach 4 r̄ > any hole
+          for (int y = cy - 2; y <= cy + 2; ++y)
+            for (int x = cx - 2; x <= cx + 2; ++x)
+              for (std::uint32_t i : grid[std::size_t(y) * gx + x])
+                clear = std::min(
+                    clear, std::hypot(px - s.state.position[i].x(), py - s.state.position[i].y()) -
+                               s.model.radius[i]);
+          best = std::max(best, clear);
+        }
+      out.largest = std::max(out.largest, best / rbar);
+      out.holes += best > rbar;
+      ++out.cells;
+    }
+  return out;
+}
+
+}  // namespace
+
+// The empty space of Table 1's sheet (docs/model.md#voids): the discs cover 77 % of the plane,
+// and the 23 % left must be spread out, not gathered into holes where a sphere would fit.
+// Sampled here (step 0.1 r̄, 3 m from the edges): the stratified Poisson start the generator
+// had left 163 cells 2 r̄ wide with a hole wider than a mean sphere (clearance > r̄), a
+// largest clearance of 1.47 r̄, cells A_c up to 2.04 times the mean and one sphere with 2
+// bonds; the best-candidate start leaves 14 such cells, 1.20 r̄, 1.59 times, none. The
+// bounds sit between the two (the old generator fails all four).
+TEST(RandomPacking, TableOneSheetHasNoSphereSizedHoles) {
+  IceParams p;
+  p.packing = Packing::Random;
+  const Scene s = levelIceSheet(p);
+  const std::uint32_t n = s.model.size();
+  const EmptySpace e = emptySpace(s, p.length, p.width, 3.0);
+  std::vector<int> degree(n, 0);
+  for (auto [i, j] : s.bonds) {
+    ++degree[i];
+    ++degree[j];
+  }
+  const int below3 = int(std::count_if(degree.begin(), degree.end(), [](int z) { return z < 3; }));
+  double cell_max = 0.0, uncovered = 0.0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    cell_max = std::max(cell_max, s.cell_area[i] * n / (p.length * p.width));
+    uncovered += 1.0 - std::numbers::pi * s.model.radius[i] * s.model.radius[i] / s.cell_area[i];
+  }
+  std::printf(
+      "[measured] empty space: largest clearance %.3f r_mean, %d of %d cells 2 r_mean wide hold "
+      "a clearance > r_mean; largest A_c %.3f of L B / N; mean uncovered part of a cell %.3f; "
+      "%d spheres with < 3 bonds\n",
+      e.largest, e.holes, e.cells, cell_max, uncovered / n, below3);
+  EXPECT_LT(e.largest, 1.35);
+  EXPECT_LE(e.holes, 50);
+  EXPECT_LT(cell_max, 1.8);
+  EXPECT_EQ(below3, 0);
 }
 
 // The same seed gives the same sheet bit for bit, another seed another sheet (same N).
