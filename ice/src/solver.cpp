@@ -184,6 +184,9 @@ TimeStepLimit IceSolver::stableTimeStep(double step_fraction) const {
   // damping C_t,i = Σ max(c_n, c_s) and rotational C_r,i = Σ (c_s l_i² + max(c_b, c_t)) over
   // its bonds, l_i = L r_i / (r_i + r_j) the arm of the glue point (the kernel's c_s, c_t).
   // On the lattice l_i = r_i; a random sheet's bonds across gaps have l_i up to 2 r_i.
+  // The scheme's closed-form limit for one spring and dashpot is γΔt ≤ 1 − (ωΔt/2)²; a
+  // sheet's fastest dashpot mode is 1.1–1.2 max γ_i, so random sheets diverge from
+  // max γ_i Δt ≈ 0.82–0.90, and κ_d = 0.6 keeps a quarter below (docs/model.md#dashpot-step-limit).
   const std::uint32_t n = model_.size();
   std::vector<double> c_t(n, 0.0), c_r(n, 0.0);
   const double cs_factor = std::sqrt(1.0 / params_.bond.stiffness_ratio);

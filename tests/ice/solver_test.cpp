@@ -4,11 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "icedem/ice/laws.hpp"
+#include "icedem/ice/scenes.hpp"
 
 using namespace icedem::ice;
 
@@ -307,5 +312,76 @@ TEST(Solver, OrientationFollowsAConstantSpinAndStaysUnit) {
     EXPECT_LT(worst, 1e-14) << omega;
     EXPECT_NEAR(s.state().orientation[0].angularDistance(expect), 0.0, 1e-9) << omega;
     EXPECT_EQ(s.state().orientation[1].coeffs(), Quat::Identity().coeffs());  // not spinning
+  }
+}
+
+namespace {
+
+/// Largest |x − x_rest| over the last 100 of `steps` steps of the free sphere of a bonded pair
+/// (sphere 0 kFixed, a gap of 0.1 r so that no contact forms; no gravity, no water), started
+/// `amplitude` m out along the bond axis with v = 0. The motion stays on the axis exactly
+/// (every transverse load is 0 · something), so it is the one-DOF damped spring of the bond's
+/// normal spring k̄_n A and dashpot c_n on the sphere's mass, integrated by the solver's own
+/// scheme (leapfrog with the predicted full-step dashpot velocity, solver.hpp header).
+struct AxialPair {
+  IceParams p;
+  Scene scene;
+  explicit AxialPair(double zeta_b) {
+    p.gravity = 0.0;
+    p.water.enabled = false;
+    p.bond.damping_ratio = zeta_b;
+    p.bond.tensile_strength = p.bond.shear_strength = 1e30;  // never breaks
+    const double r = 0.3;
+    addSphere(scene, Vec3(0, 0, 0), r, p.density, kFixed);
+    addSphere(scene, Vec3(2.1 * r, 0, 0), r, p.density);
+    scene.bonds.push_back({0, 1});
+  }
+  /// The largest |x − x_rest| over the last 100 steps; +inf once it passes 1 m (the scheme
+  /// diverged; the run stops there, before the overflow).
+  double amplitudeAfter(double dt, int steps, double amplitude) const {
+    IceSolver s(p, Scene(scene));
+    const double rest = s.state().position[1].x();
+    s.state().position[1].x() += amplitude;
+    std::vector<BondBreak> br;
+    double worst = 0.0;
+    for (int k = 0; k < steps; ++k) {
+      s.step(dt, k * dt, br);
+      const double off = std::abs(s.state().position[1].x() - rest);
+      if (!(off < 1.0)) return std::numeric_limits<double>::infinity();
+      if (k >= steps - 100) worst = std::max(worst, off);
+    }
+    EXPECT_EQ(s.state().position[1].y(), 0.0);
+    EXPECT_EQ(s.state().position[1].z(), 0.0);
+    return worst;
+  }
+};
+
+}  // namespace
+
+// The closed-form step limit of the scheme for a damped spring (docs/model.md#time-step): with
+// ω² = k/m and γ = c/m, one step of (x_n, v_{n−1/2}, v_{n−3/2}) has the characteristic
+// polynomial z³ − (2 − ω²h² − 3γh/2) z² + (1 − 2γh) z + γh/2; its roots leave the unit disc
+// through z = −1 when ω²h² + 4γh = 4, i.e. h* = 2 / (γ + √(γ² + ω²)) (2/ω for leapfrog
+// without damping, 1/γ for a dashpot alone). The solver's own integration of the pair's
+// axial mode must stay bounded at 0.98 h* and grow at 1.02 h*, for ζ_b from 0 (the spring
+// limit) to 10 (the dashpot limit). A lagged dashpot (v_{n−1/2}: limit 2/γ for a dashpot
+// alone) or another prediction of v_n fails at the large ζ_b; a wrong h* fails both ways.
+TEST(Solver, BondDashpotStepLimitIsTheClosedFormOfTheScheme) {
+  for (double zeta : {0.0, 0.3, 1.0, 3.0, 10.0}) {
+    const AxialPair pair(zeta);
+    const IceSolver probe(pair.p, Scene(pair.scene));
+    const double m = probe.particles().mass[1];
+    const double omega2 = probe.bondModel().normal_stiffness[0] / m;
+    const double gamma = probe.bondModel().normal_damping[0] / m;
+    const double h_star = 2.0 / (gamma + std::sqrt(gamma * gamma + omega2));
+    const double a0 = 1e-9;
+    const double below = pair.amplitudeAfter(0.98 * h_star, 3000, a0);
+    const double above = pair.amplitudeAfter(1.02 * h_star, 3000, a0);
+    std::printf(
+        "[measured] zeta_b %.1f: gamma h* %.4f, omega h* %.4f; amplitude / start after "
+        "3000 steps: %.3e at 0.98 h*, %.3e at 1.02 h*\n",
+        zeta, gamma * h_star, std::sqrt(omega2) * h_star, below / a0, above / a0);
+    EXPECT_LT(below, 10.0 * a0) << "zeta_b " << zeta;
+    EXPECT_GT(above, 1e3 * a0) << "zeta_b " << zeta;
   }
 }
