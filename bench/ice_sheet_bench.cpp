@@ -2,7 +2,10 @@
 // ≈51,000 spheres, ≈152,000 bonds; scenes.hpp levelIceSheet). Each benchmark runs with
 // 1 and 2 OpenMP threads and reports wall-clock time (UseRealTime) and, for the full
 // step, particle_steps_per_second = particles × steps / wall (as `icedem bench` reports it).
-// Figures are recorded in docs/performance.md.
+// The second argument is the packing: 0 the hexagonal lattice (IceParams' default), 1 the
+// random packing with the default ice.size_spread (docs/model.md#packing; the default of
+// every case), to compare the kernels' cost per bond and per pair (`bonds`, `pairs`: divide
+// the CPU column by them). Figures are recorded in docs/performance.md.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -14,25 +17,40 @@ using namespace icedem::ice;
 
 namespace {
 
-/// The sheet is built once (≈0.5 s) and shared: every benchmark leaves it at rest.
-IceSolver& sheet() {
-  static std::unique_ptr<IceSolver> s = [] {
-    auto p = std::make_unique<IceSolver>(IceParams{});
+/// A sheet of the given packing, built once (≈0.5 s lattice, ≈3 s random) and shared: every
+/// benchmark leaves it at rest.
+IceSolver& makeSheet(Packing packing) {
+  auto build = [packing] {
+    IceParams params;
+    params.packing = packing;
+    auto p = std::make_unique<IceSolver>(params);
     std::vector<BondBreak> br;
     const double dt = p->stableTimeStep().dt;
     for (int k = 0; k < 5; ++k) p->step(dt, k * dt, br);  // warm-up: all buffers sized
     return p;
-  }();
-  return *s;
+  };
+  if (packing == Packing::Random) {
+    static std::unique_ptr<IceSolver> random = build();
+    return *random;
+  }
+  static std::unique_ptr<IceSolver> lattice = build();
+  return *lattice;
+}
+
+/// The sheet of a benchmark's second argument (0 lattice, 1 random).
+IceSolver& sheet(const benchmark::State& state) {
+  return makeSheet(state.range(1) ? Packing::Random : Packing::Hexagonal);
 }
 
 void setCounters(benchmark::State& state, const IceSolver& ice) {
   state.counters["particles"] = ice.particles().size();
   state.counters["threads"] = ice.threads();
+  state.counters["bonds"] = ice.bondModel().size();
+  state.counters["pairs"] = static_cast<double>(ice.contactState().pairs.size());
 }
 
 void BM_FullStep(benchmark::State& state) {
-  IceSolver& ice = sheet();
+  IceSolver& ice = sheet(state);
   ice.setThreads(static_cast<int>(state.range(0)));
   const double dt = ice.stableTimeStep().dt;
   std::vector<BondBreak> breaks;
@@ -58,7 +76,7 @@ void BM_FullStep(benchmark::State& state) {
 }
 
 void BM_Bonds(benchmark::State& state) {
-  IceSolver& ice = sheet();
+  IceSolver& ice = sheet(state);
   ice.setThreads(static_cast<int>(state.range(0)));
   for (auto _ : state) ice.computeBonds();
   setCounters(state, ice);
@@ -67,7 +85,7 @@ void BM_Bonds(benchmark::State& state) {
 }
 
 void BM_Contacts(benchmark::State& state) {
-  IceSolver& ice = sheet();
+  IceSolver& ice = sheet(state);
   ice.setThreads(static_cast<int>(state.range(0)));
   for (auto _ : state) ice.computeContacts();
   setCounters(state, ice);
@@ -77,7 +95,7 @@ void BM_Contacts(benchmark::State& state) {
 }
 
 void BM_NeighbourRebuild(benchmark::State& state) {
-  IceSolver& ice = sheet();
+  IceSolver& ice = sheet(state);
   NeighbourList list;
   const int threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
@@ -86,13 +104,22 @@ void BM_NeighbourRebuild(benchmark::State& state) {
   }
   setCounters(state, ice);
   state.counters["threads"] = threads;
+  state.counters["list_pairs"] = static_cast<double>(list.pairCount());
 }
 
 }  // namespace
 
-BENCHMARK(BM_FullStep)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Bonds)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Contacts)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NeighbourRebuild)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+// Arguments {threads, packing}: threads 1 and 2, the lattice (0) and the random sheet (1).
+BENCHMARK(BM_FullStep)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK(BM_Bonds)->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Contacts)->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighbourRebuild)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
