@@ -150,8 +150,8 @@ TEST(StepAllocations, CounterSeesAllocations) {
 }
 
 TEST(StepAllocations, NoneInTheStepWithSleepingOff) {
-  // tinyCase: 2 m/s, dt = 47 us; after 1500 warm-up steps (bow ~0.04 m into the ice) the
-  // counted 10000 steps take the ship to ~1.05 m of its 1.2 m travel.
+  // tinyCase at 2 m/s: 1500 warm-up steps, then 10000 counted ones with the bow in the ice (the
+  // travel reached is printed).
   for (const int threads : {1, 2}) {
     const StepAllocations r = countStepAllocations("", threads, 1500, 10000);
     std::printf(
