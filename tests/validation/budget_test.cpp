@@ -470,7 +470,8 @@ TEST(EnergyBudget, ShipWorkEqualsEnergyChangePlusDissipation) {
   // Each law's budget and the whole. Smooth laws (bonds, gravity, buoyancy, drag, held edges):
   // 0.2 % of the ship's work, the leapfrog's O(Δt²) energy error and the dashpots fed predicted
   // velocities (measured: at most 0.9 J = 8e-5 of it, bonds). Contacts, which begin and end
-  // within a step, and the whole: 0.5 % (measured: ice-ice 12.7 J = 1.1e-3, whole 1.8e-3).
+  // within a step, and the whole: 0.5 % (measured figures: docs/validation.md, the energy
+  // budget).
   // Mutations measured to fail it: the bond normal dashpot of the kernel x1.2, the buoyancy of
   // computeWater x1.01 (30 J of extra work shows as drag).
   const double smooth = 2e-3 * b.ship_work, rough = 5e-3 * b.ship_work;
@@ -484,9 +485,9 @@ TEST(EnergyBudget, ShipWorkEqualsEnergyChangePlusDissipation) {
   EXPECT_NEAR(total, b.ship_work, rough) << "whole budget";
   // The hull coupling's feature rule creates energy where a sphere's closest point crosses from
   // one face into the next one of a shallow concave crease: the second face contact starts at
-  // the full depth of the first, and the normal force doubles in one step (measured: three such
-  // switches, 861 J created and 375 J lost, a net 4.3 % of the ship's work). A regression
-  // guard, to be tightened when the coupling gives that contact a continuous onset.
+  // the full depth of the first, and the normal force doubles in one step (measured on an
+  // earlier sheet: a net 4.3 % of the ship's work). A regression guard, to be tightened when
+  // the coupling gives that contact a continuous onset.
   EXPECT_LT(b.hull_appeared - b.hull_vanished, 0.1 * b.ship_work) << "hull feature switches";
 }
 

@@ -97,7 +97,7 @@ TEST(SheetMaterialInverse, AchievesTheTargetsOnTheRandomPacking) {
 // were derived from: the default 72 m specimen (calibrate.hpp kBendingCutWidthOverDiameter)
 // of seed 1 at 0° derives them; the same bonds in specimens of seed 2 at 0° and seed 3 at
 // 90° give E and σ_f within 10 % of the targets (the isotropy tolerance; the measured scatter
-// of this specimen over seeds and angles is 2–4 %, docs/model.md#random-packing-isotropy).
+// of this specimen over seeds and angles: docs/model.md#random-packing-isotropy).
 TEST(SheetMaterialInverse, RandomSheetBondsHoldOnOtherSpecimens) {
   IceParams p;
   p.packing = Packing::Random;
