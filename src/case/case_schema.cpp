@@ -411,11 +411,11 @@ std::vector<Entry> buildSchema() {
       [](auto& c) -> auto& { return c.ice.water.surface_z; }));
   s.push_back(boolean(
       "water.sealed_sheet", true,
-      "sealed floating sheet (docs/model.md#sealed-floating-sheet): a particle whose top is below "
-      "z_w and that water cannot reach "
-      "(not at a free edge or crack, not flooded) also displaces the column above it, so the "
-      "intact sheet keeps the Winkler support rho_w g of a floating plate (default true); false: "
-      "sphere buoyancy only (docs/model.md#buoyancy), the earlier model",
+      "sealed floating sheet (docs/model.md#sealed-floating-sheet): a particle that water cannot "
+      "reach (not at a free edge or crack, not flooded) displaces more than its sphere "
+      "(water.sealed_foundation), so the intact sheet keeps the Winkler support rho_w g of a "
+      "floating plate (default true); false: sphere buoyancy only (docs/model.md#buoyancy), the "
+      "earlier model",
       [](auto& c) -> auto& { return c.ice.water.sealed_sheet; }));
   {
     // A choice stored as ice::SealedFoundation.
