@@ -15,10 +15,14 @@ OUT = docs/validation) and exits 1 when the check fails, 2 on bad usage or a fai
 Finished runs in WORK are reused.
 
 Not part of CI: four demo runs of ~1.5-3 min each on two cores.
-Usage: /usr/bin/python3 scripts/validate_free_surge.py [--icedem build/release/icedem] [-j 2]
+Usage: /usr/bin/python3 scripts/validate_free_surge.py [--icedem build/release/icedem]
+           [--set KEY=VALUE]... [-j JOBS] [--threads N]
+--set overrides a case key in every run (e.g. --set ice.length=40.0 for a longer steady
+window); -j runs the three prescribed seeds that many at a time (each with --threads).
 """
 
 import argparse
+import concurrent.futures
 import json
 import os
 import subprocess
@@ -75,23 +79,29 @@ def main():
     p.add_argument("--work", default=os.path.join(ROOT, "runs/validate_free_surge"))
     p.add_argument("--out", default=os.path.join(ROOT, "docs/validation"))
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="case override for every run")
+    p.add_argument("-j", "--jobs", type=int, default=1, help="prescribed runs at a time")
     a = p.parse_args()
     if not os.access(a.icedem, os.X_OK):
         print(f"validate_free_surge: {a.icedem}: no icedem executable", file=sys.stderr)
         return 2
-    means = []
-    for s in a.seeds:
-        d = os.path.join(a.work, f"prescribed_seed{s}")
-        run(a.icedem, a.case, d, [f"ice.size_jitter={a.jitter!r}", f"ice.seed={s}"], a.threads)
-        means.append(summary(d)["steady"]["mean_resistance"])
+    dirs = [os.path.join(a.work, f"prescribed_seed{s}") for s in a.seeds]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        for job in [pool.submit(run, a.icedem, a.case, d,
+                                a.set + [f"ice.size_jitter={a.jitter!r}", f"ice.seed={s}"],
+                                a.threads) for s, d in zip(a.seeds, dirs)]:
+            job.result()
+    means = [summary(d)["steady"]["mean_resistance"] for d in dirs]
     r_bar = sum(means) / len(means)
     base = summary(os.path.join(a.work, f"prescribed_seed{a.seeds[0]}"))
-    speed = json.loads(subprocess.run([a.icedem, "check", a.case, "--json", "--quiet"],
+    check = [a.icedem, "check", a.case, "--json", "--quiet"] + [x for o in a.set for x in ("--set", o)]
+    speed = json.loads(subprocess.run(check,
                                       capture_output=True, text=True).stdout)["case"]["ship"]["speed"]
     end = 3.0 * base["simulated_time"]
     free_dir = os.path.join(a.work, "free_surge")
     run(a.icedem, a.case, free_dir,
-        [f"ice.size_jitter={a.jitter!r}", f"ice.seed={a.seeds[0]}", "ship.motion=free",
+        a.set + [f"ice.size_jitter={a.jitter!r}", f"ice.seed={a.seeds[0]}", "ship.motion=free",
          "ship.free_dofs=surge", "ship.open_water_resistance=[[0.0, 0.0], [10.0, 0.0]]",
          f"ship.thrust.curve=[[0.0, {r_bar!r}], [10.0, {r_bar!r}]]", f"time.end={end!r}"],
         a.threads)
@@ -117,6 +127,7 @@ def main():
         if r_free is not None and v1 != v0 else None,
         "displacement_mass": free["hull"]["displacement_mass"],
         "git_commit": free.get("git_commit"),
+        "overrides": a.set,
     }
     os.makedirs(a.out, exist_ok=True)
     with open(os.path.join(a.out, "free_surge.json"), "w") as f:
