@@ -13,16 +13,7 @@ std::vector<Segment> sliceAt(const TriangleMesh& mesh, double z0) {
       const bool a_below = a.z() < z0;
       const bool b_below = b.z() < z0;
       if (a_below == b_below || n == 2) continue;
-      if (a.z() == z0) {
-        crossing[n++] = a;
-      } else if (b.z() == z0) {
-        crossing[n++] = b;
-      } else {
-        const double s = (z0 - a.z()) / (b.z() - a.z());
-        Eigen::Vector3d c = a + s * (b - a);
-        c.z() = z0;
-        crossing[n++] = c;
-      }
+      crossing[n++] = planeCrossing(a, b, z0);
     }
     if (n == 2 && crossing[0] != crossing[1]) segments.push_back({crossing[0], crossing[1]});
   }

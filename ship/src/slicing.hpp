@@ -13,6 +13,18 @@ namespace icedem::ship::detail {
 /// A segment of the intersection of the surface with the plane z = z0.
 using Segment = std::array<Eigen::Vector3d, 2>;
 
+/// Where the edge (a, b), one end below z = z0 and one not, meets the plane: an end on the
+/// plane exactly, else the interpolated point with z set to z0.
+inline Eigen::Vector3d planeCrossing(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                     double z0) {
+  if (a.z() == z0) return a;
+  if (b.z() == z0) return b;
+  const double s = (z0 - a.z()) / (b.z() - a.z());
+  Eigen::Vector3d c = a + s * (b - a);
+  c.z() = z0;
+  return c;
+}
+
 /// Intersection of the surface with the plane z = z0. Vertices with z >= z0 count as above
 /// (symbolic perturbation), so a plane through vertices gives each crossing once; a
 /// crossing at a vertex returns that vertex exactly. Zero-length segments are dropped.
@@ -40,18 +52,7 @@ void forEachPieceOfTriangleBelow(const Eigen::Vector3d& a0, const Eigen::Vector3
     const bool a_in = a.z() < z0;
     const bool b_in = b.z() < z0;
     if (a_in) poly[n++] = a;
-    if (a_in != b_in) {
-      if (b.z() == z0) {
-        poly[n++] = b;
-      } else if (a.z() == z0) {
-        poly[n++] = a;
-      } else {
-        const double s = (z0 - a.z()) / (b.z() - a.z());
-        Eigen::Vector3d c = a + s * (b - a);
-        c.z() = z0;
-        poly[n++] = c;
-      }
-    }
+    if (a_in != b_in) poly[n++] = planeCrossing(a, b, z0);
   }
   for (int i = 1; i + 1 < n; ++i) f(poly[0], poly[i], poly[i + 1]);
 }

@@ -150,17 +150,48 @@ Entry boolean(std::string name, bool dflt, std::string desc, F field) {
   return e;
 }
 
-template <class F>
-Entry choice(std::string name, std::string dflt, std::vector<std::string> choices, std::string desc,
-             F field) {
+/// The key of a choice: its name, the accepted strings (the range "\"a\" | \"b\"") and its
+/// description; default, get and set are the caller's.
+Entry choiceKey(std::string name, std::vector<std::string> choices, std::string desc) {
   Entry e;
   std::string range;
   for (const auto& ch : choices) range += (range.empty() ? "" : " | ") + fmt::format("\"{}\"", ch);
   e.key = {std::move(name), KeyType::Choice, "", "", range, std::move(desc)};
   e.choices = std::move(choices);
+  return e;
+}
+
+template <class F>
+Entry choice(std::string name, std::string dflt, std::vector<std::string> choices, std::string desc,
+             F field) {
+  Entry e = choiceKey(std::move(name), std::move(choices), std::move(desc));
   e.default_value = std::move(dflt);
   e.get = [field](const CaseConfig& c) { return Value(field(c)); };
   e.set = [field](CaseConfig& c, const Value& v) { field(c) = std::get<std::string>(v); };
+  return e;
+}
+
+/// A choice stored as an enum: `names` maps each accepted string to its value.
+template <class E, class F>
+Entry enumChoice(std::string name, E dflt, std::vector<std::pair<std::string, E>> names,
+                 std::string desc, F field) {
+  std::vector<std::string> choices;
+  std::string dflt_name;
+  for (const auto& [n, v] : names) {
+    choices.push_back(n);
+    if (v == dflt) dflt_name = n;
+  }
+  Entry e = choiceKey(std::move(name), std::move(choices), std::move(desc));
+  e.default_value = std::move(dflt_name);
+  e.get = [field, names](const CaseConfig& c) {
+    for (const auto& [n, v] : names)
+      if (field(c) == v) return Value(n);
+    return Value(names.front().first);
+  };
+  e.set = [field, names](CaseConfig& c, const Value& v) {
+    for (const auto& [n, val] : names)
+      if (n == std::get<std::string>(v)) field(c) = val;
+  };
   return e;
 }
 
@@ -253,28 +284,13 @@ std::vector<Entry> buildSchema() {
   s.push_back(integer(
       "ice.layers", "", 1, Range{1, 64}, "close-packed particle layers; d = H / layers",
       [](auto& c) -> auto& { return c.ice.layers; }));
-  {
-    // A choice stored as ice::Packing (the choice() builder binds a string field).
-    Entry e;
-    e.key = {"ice.packing",
-             KeyType::Choice,
-             "",
-             "",
-             "\"random\" | \"hexagonal\"",
-             "sphere placement: \"random\" (disordered, isotropic bonds, one layer; about 3 "
-             "times the lattice's steps, docs/model.md#packing) or \"hexagonal\" "
-             "(close-packed rows along x, any layers; cracks follow its rows)"};
-    e.choices = {"random", "hexagonal"};
-    e.default_value = std::string("random");
-    e.get = [](const C& c) {
-      return Value(std::string(c.ice.packing == ice::Packing::Random ? "random" : "hexagonal"));
-    };
-    e.set = [](C& c, const Value& v) {
-      c.ice.packing =
-          std::get<std::string>(v) == "random" ? ice::Packing::Random : ice::Packing::Hexagonal;
-    };
-    s.push_back(std::move(e));
-  }
+  s.push_back(enumChoice(
+      "ice.packing", ice::Packing::Random,
+      {{"random", ice::Packing::Random}, {"hexagonal", ice::Packing::Hexagonal}},
+      "sphere placement: \"random\" (disordered, isotropic bonds, one layer; about 3 "
+      "times the lattice's steps, docs/model.md#packing) or \"hexagonal\" "
+      "(close-packed rows along x, any layers; cracks follow its rows)",
+      [](auto& c) -> auto& { return c.ice.packing; }));
   s.push_back(real(
       "ice.size_spread", "", 0.1, Range{0.0, 0.5},
       "random packing: radii uniform in rbar * [1 - spread, 1 + spread] (0.1: a standard "
@@ -417,32 +433,15 @@ std::vector<Entry> buildSchema() {
       "floating plate (default true); false: sphere buoyancy only (docs/model.md#buoyancy), the "
       "earlier model",
       [](auto& c) -> auto& { return c.ice.water.sealed_sheet; }));
-  {
-    // A choice stored as ice::SealedFoundation.
-    Entry e;
-    e.key = {"water.sealed_foundation",
-             KeyType::Choice,
-             "",
-             "",
-             "\"winkler\" | \"column\"",
-             "what a sealed particle in the water displaces (docs/model.md#sealed-floating-sheet): "
-             "\"winkler\" its cell's prism, V(s_rest) + A_c (z_rest - z_c), the floating plate's "
-             "foundation rho_w g per area for every deflection from rest (default); \"column\" the "
-             "sphere's cap plus the column A_c max(0, z_w - z_top) above its top only (softer "
-             "until the top is under water); ignored with water.sealed_sheet = false"};
-    e.choices = {"winkler", "column"};
-    e.default_value = std::string("winkler");
-    e.get = [](const C& c) {
-      return Value(std::string(
-          c.ice.water.sealed_foundation == ice::SealedFoundation::Winkler ? "winkler" : "column"));
-    };
-    e.set = [](C& c, const Value& v) {
-      c.ice.water.sealed_foundation = std::get<std::string>(v) == "winkler"
-                                          ? ice::SealedFoundation::Winkler
-                                          : ice::SealedFoundation::Column;
-    };
-    s.push_back(std::move(e));
-  }
+  s.push_back(enumChoice(
+      "water.sealed_foundation", ice::SealedFoundation::Winkler,
+      {{"winkler", ice::SealedFoundation::Winkler}, {"column", ice::SealedFoundation::Column}},
+      "what a sealed particle in the water displaces (docs/model.md#sealed-floating-sheet): "
+      "\"winkler\" its cell's prism, V(s_rest) + A_c (z_rest - z_c), the floating plate's "
+      "foundation rho_w g per area for every deflection from rest (default); \"column\" the "
+      "sphere's cap plus the column A_c max(0, z_w - z_top) above its top only (softer "
+      "until the top is under water); ignored with water.sealed_sheet = false",
+      [](auto& c) -> auto& { return c.ice.water.sealed_foundation; }));
   s.push_back(real(
       "water.flooding_speed_factor", "", 1.0, kPositive,
       "C of the flooding front speed c = C sqrt(g dz), dz the depth of still water over the top "
