@@ -287,7 +287,7 @@ void IceSolver::beginStep() {
   const Vec3* built = neighbours_.builtAt().data();
   const bool have_list = neighbours_.builtAt().size() == model_.size();
   const double limit2 = 0.25 * skin_ * skin_;
-  auto body = [&](std::int64_t i) {
+  auto body = [&](std::int64_t i) ICEDEM_LOOP_BODY {
     if (flags[i] & kFixed) {
       vd[i] = v[i];
       wd[i] = w[i];

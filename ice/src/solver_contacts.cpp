@@ -138,7 +138,7 @@ void IceSolver::computeContacts() {
   const auto count = static_cast<std::int64_t>(contacts_.pairs.size());
   const bool sleeping = sleep_params_.enabled;
 
-  auto pair_kernel = [&](std::int64_t p) {
+  auto pair_kernel = [&](std::int64_t p) ICEDEM_LOOP_BODY {
     const auto [i, j] = pairs[p];
     const Vec3 d = x[j] - x[i];
     const double sum_r = rad[i] + rad[j];

@@ -73,7 +73,7 @@ struct PairResults {
 template <class Exerts>
 void gatherPairs(const PairResults& r, Exerts&& exerts, const std::vector<std::uint32_t>* subset,
                  std::int64_t n, const Parallel& par, Vec3* F, Vec3* T) {
-  parallelForSome(subset, n, par, [&](std::int64_t a) {
+  parallelForSome(subset, n, par, [&](std::int64_t a) ICEDEM_LOOP_BODY {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (std::uint32_t k = r.offset[a]; k < r.offset[a + 1]; ++k) {
       const std::uint32_t e = r.incidence[k];

@@ -95,7 +95,7 @@ void IceSolver::computeWater() {
   Vec3* T = state_.torque.data();
   const auto n = static_cast<std::int64_t>(model_.size());
   std::atomic<bool> any_front{false};  // some front reached 1 (rare; relaxed stores)
-  auto body = [&](std::int64_t i) {
+  auto body = [&](std::int64_t i) ICEDEM_LOOP_BODY {
     F[i].z() -= mass[i] * g;
     if (!water) return;
     const double r = rad[i];
@@ -180,7 +180,7 @@ void IceSolver::integrate(double dt) {
   const double vs2 = sleep_params_.speed * sleep_params_.speed;
   const double ws2 = sleep_params_.angular_speed * sleep_params_.angular_speed;
   std::uint8_t* moving = sleep_.moving.data();
-  auto body = [&](std::int64_t i) {
+  auto body = [&](std::int64_t i) ICEDEM_LOOP_BODY {
     if (flags[i] & kFixed) return;
     v[i] += (inv_m[i] * dt) * F[i];
     w[i] += (inv_i[i] * dt) * T[i];

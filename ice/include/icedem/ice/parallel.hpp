@@ -18,6 +18,16 @@
 
 namespace icedem::ice {
 
+/// Marks a loop body of the step's per-item passes (written `[&](std::int64_t i) ICEDEM_LOOP_BODY
+/// {...}`): the body is inlined into each loop that calls it. GCC otherwise keeps a large lambda
+/// that two loops call (inline and OpenMP) out of line and calls it per item, reloading its
+/// captures each time (docs/performance.md#inlined-loop-bodies). Inlining changes no result.
+#if defined(__GNUC__)
+#define ICEDEM_LOOP_BODY __attribute__((always_inline))
+#else
+#define ICEDEM_LOOP_BODY
+#endif
+
 /// Loops over fewer items than this run on the calling thread.
 inline constexpr std::int64_t kParallelMinItems = 4096;
 
