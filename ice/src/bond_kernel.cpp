@@ -1,14 +1,18 @@
-// The bond law of docs/model.md#parallel-bonds on packs of kBondLanes bonds (bond_kernel.hpp
-// for the contract).
+// The bond law of docs/model.md#parallel-bonds on packs of bonds (bond_kernel.hpp for the
+// contract): one template on the lane count W, instantiated with W = 4 (the portable and avx2
+// builds) and W = 8 (AVX-512, on x86-64 with GCC).
 // Compiled with -fno-math-errno (ice/CMakeLists.txt) so that sqrt vectorises; the results
 // are the same, only errno is not set.
 #include "bond_kernel.hpp"
 
+#include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 #include "icedem/ice/laws.hpp"
@@ -17,141 +21,264 @@ namespace icedem::ice::detail {
 
 namespace {
 
-constexpr int W = kBondLanes;
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// The AVX-512 instance (8 lanes, zmm registers) and the avx2 clone of the 4-lane one need
+// GCC's target attributes; clang (the fuzz build) refuses the wide arguments of the inline
+// helpers in such a function, so it builds the portable 4-lane kernel only.
+#define ICEDEM_BOND_AVX512 1
+#define ICEDEM_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl")))
+#endif
 
-/// kBondLanes doubles, one per lane (GCC/Clang vector extension: the compiler emits SSE2
-/// pairs in the portable build and AVX registers in the avx2 clone; every operation is the
-/// IEEE operation of each lane, so any width gives the same bits).
-typedef double D __attribute__((vector_size(W * sizeof(double))));
-typedef std::int64_t I __attribute__((vector_size(W * sizeof(double))));
-static_assert(sizeof(D) == W * sizeof(double));
+/// W doubles, one per lane (GCC/Clang vector extension: the compiler emits SSE2 pairs in the
+/// portable build, AVX registers in the avx2 clone and one zmm register in the AVX-512
+/// instance; every operation is the IEEE operation of each lane, so any width gives the same
+/// bits).
+template <int W>
+struct Lanes {
+  typedef double D __attribute__((vector_size(W * sizeof(double))));
+  typedef std::int64_t I __attribute__((vector_size(W * sizeof(double))));
+  static_assert(sizeof(D) == W * sizeof(double));
+};
+using D4 = Lanes<4>::D;
+using D8 = Lanes<8>::D;
 
 // A 3-vector of lanes, with Eigen's association: a·b = (a_x b_x + a_y b_y) + a_z b_z and
 // Eigen's cross product (the association of an Eigen one-bond-at-a-time version of the law).
+template <class D>
 struct V3 {
   D x, y, z;
 };
-inline V3 operator+(V3 a, V3 b) {
+template <class D>
+inline V3<D> operator+(V3<D> a, V3<D> b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
-inline V3 operator-(V3 a, V3 b) {
+template <class D>
+inline V3<D> operator-(V3<D> a, V3<D> b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-inline V3 operator*(D s, V3 a) {
+template <class D>
+inline V3<D> operator*(D s, V3<D> a) {
   return {s * a.x, s * a.y, s * a.z};
 }
-inline D dot(V3 a, V3 b) {
+template <class D>
+inline D dot(V3<D> a, V3<D> b) {
   return (a.x * b.x + a.y * b.y) + a.z * b.z;
 }
-inline V3 cross(V3 a, V3 b) {
+template <class D>
+inline V3<D> cross(V3<D> a, V3<D> b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 /// √ per lane (correctly rounded, as std::sqrt). On x86-64 two packed SSE2 square roots
 /// (baseline, so in every clone; VEX-encoded in the avx2 one): GCC does not vectorise the
 /// per-lane loop and emitted four scalar roots with their shuffles.
-inline D sqrt(D v) {
+inline D4 sqrt(D4 v) {
 #if defined(__SSE2__)
-  static_assert(W == 4, "two halves of two lanes");
   const __m128d lo = _mm_sqrt_pd(_mm_set_pd(v[1], v[0]));
   const __m128d hi = _mm_sqrt_pd(_mm_set_pd(v[3], v[2]));
-  return D{lo[0], lo[1], hi[0], hi[1]};
+  return D4{lo[0], lo[1], hi[0], hi[1]};
 #else
-  D r;
-  for (int l = 0; l < W; ++l) r[l] = std::sqrt(v[l]);
+  D4 r;
+  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(v[l]);
   return r;
 #endif
 }
-inline D norm(V3 a) {
+#if defined(ICEDEM_BOND_AVX512)
+/// √ per lane, one vsqrtpd zmm (the masked form: GCC 12's unmasked intrinsic warns of its own
+/// undefined pass-through operand).
+ICEDEM_AVX512 inline D8 sqrt(D8 v) {
+  return reinterpret_cast<D8>(_mm512_maskz_sqrt_pd(0xff, reinterpret_cast<__m512d>(v)));
+}
+#endif
+template <class D>
+inline D norm(V3<D> a) {
   return sqrt(dot(a, a));
 }
 /// |v| per lane: the sign bit cleared, as std::abs.
+template <class D, class I>
 inline D abs(D v) {
   return reinterpret_cast<D>(reinterpret_cast<I>(v) & std::numeric_limits<std::int64_t>::max());
 }
 /// v where keep, else u, per lane.
-inline V3 select(I keep, V3 v, V3 u) {
+template <class D, class I>
+inline V3<D> select(I keep, V3<D> v, V3<D> u) {
   return {keep ? v.x : u.x, keep ? v.y : u.y, keep ? v.z : u.z};
 }
 
 /// Motion of j's glue point relative to i's, split along the bond normal n and across it:
 /// velocity v_c = v_j - v_i - (l_j ω_j + l_i ω_i) × n, spin ω_r = ω_j - ω_i.
+template <class D>
 struct Relative {
-  D vn;   ///< m/s, v_c · n
-  V3 vs;  ///< m/s, v_c - (v_c · n) n
-  D wn;   ///< rad/s, ω_r · n
-  V3 ws;  ///< rad/s, ω_r - (ω_r · n) n
+  D vn;      ///< m/s, v_c · n
+  V3<D> vs;  ///< m/s, v_c - (v_c · n) n
+  D wn;      ///< rad/s, ω_r · n
+  V3<D> ws;  ///< rad/s, ω_r - (ω_r · n) n
 };
-inline Relative relativeMotion(V3 vi, V3 vj, V3 wi, V3 wj, D li, D lj, V3 n) {
-  const V3 vc = (vj - vi) - cross(lj * wj + li * wi, n);
+template <class D>
+inline Relative<D> relativeMotion(V3<D> vi, V3<D> vj, V3<D> wi, V3<D> wj, D li, D lj, V3<D> n) {
+  const V3<D> vc = (vj - vi) - cross(lj * wj + li * wi, n);
   const D vn = dot(vc, n);
-  const V3 wr = wj - wi;
+  const V3<D> wr = wj - wi;
   const D wn = dot(wr, n);
   return {vn, vc - vn * n, wn, wr - wn * n};
 }
 
 /// Lane l of a 3-vector of lanes.
-inline Vec3 get(const V3& from, int l) {
+template <class D>
+inline Vec3 get(const V3<D>& from, int l) {
   return {from.x[l], from.y[l], from.z[l]};
 }
 
-}  // namespace
+/// The lane vector {f(0), ..., f(W-1)}, built from its scalars in registers, not lane by lane
+/// through memory (a wide load of narrow stores still in flight stalls on store forwarding).
+template <class D, class F, std::size_t... L>
+inline D lanesOf(F&& f, std::index_sequence<L...>) {
+  return D{f(static_cast<int>(L))...};
+}
 
-#if defined(__x86_64__) && !defined(__AVX2__) && defined(__GNUC__) && !defined(__clang__)
-// The portable build's SIMD is SSE2 (a lane vector is two registers); on CPUs with AVX2 the
-// avx2 clone runs (bonds 1.5x faster than SSE2 on the Snow Dragon bench, docs/performance.md).
-// Neither uses FMA (-ffp-contract=off), so both give the same bits. Not with clang (the
-// fuzz build), which refuses the 32-byte arguments of the helpers in a clone.
-__attribute__((target_clones("avx2", "default")))
+/// field[at[l]] of every lane as a 3-vector of W lanes.
+template <int W>
+inline V3<typename Lanes<W>::D> gather(const Vec3* field, const std::uint32_t* at) {
+  using D = typename Lanes<W>::D;
+  const auto seq = std::make_index_sequence<W>();
+  return {lanesOf<D>([&](int l) { return field[at[l]].x(); }, seq),
+          lanesOf<D>([&](int l) { return field[at[l]].y(); }, seq),
+          lanesOf<D>([&](int l) { return field[at[l]].z(); }, seq)};
+}
+#if defined(ICEDEM_BOND_AVX512)
+/// Rows l and l + 4 of an 8-lane gather, [x y z 0 | x y z 0]: each Vec3 one masked 3-double
+/// load (nothing read past it), the second into elements 4..6 (its address taken 4 doubles
+/// early: the masked-off elements are never accessed).
+ICEDEM_AVX512 inline __m512d rowPair(const Vec3* field, const std::uint32_t* at, int l) {
+  const __m512d lo = _mm512_maskz_loadu_pd(0x07, field[at[l]].data());
+  const auto hi = reinterpret_cast<std::uintptr_t>(field[at[l + 4]].data()) - 4 * sizeof(double);
+  return _mm512_mask_loadu_pd(lo, 0x70, reinterpret_cast<const void*>(hi));
+}
+/// field[at[l]] of every lane, 8 lanes: eight masked loads, then the 8 × 3 transpose in four
+/// unpacks and three two-source permutes (__builtin_shufflevector: GCC 12's intrinsics for
+/// them warn of their own undefined pass-through operand).
+template <>
+ICEDEM_AVX512 inline V3<D8> gather<8>(const Vec3* field, const std::uint32_t* at) {
+  const D8 a0 = reinterpret_cast<D8>(rowPair(field, at, 0));
+  const D8 a1 = reinterpret_cast<D8>(rowPair(field, at, 1));
+  const D8 a2 = reinterpret_cast<D8>(rowPair(field, at, 2));
+  const D8 a3 = reinterpret_cast<D8>(rowPair(field, at, 3));
+  const D8 lo01 =
+      __builtin_shufflevector(a0, a1, 0, 8, 2, 10, 4, 12, 6, 14);  // x0 x1 z0 z1 x4 x5 z4 z5
+  const D8 hi01 =
+      __builtin_shufflevector(a0, a1, 1, 9, 3, 11, 5, 13, 7, 15);  // y0 y1 0 0 y4 y5 0 0
+  const D8 lo23 = __builtin_shufflevector(a2, a3, 0, 8, 2, 10, 4, 12, 6, 14);  // x2 x3 z2 z3 ...
+  const D8 hi23 = __builtin_shufflevector(a2, a3, 1, 9, 3, 11, 5, 13, 7, 15);
+  return {__builtin_shufflevector(lo01, lo23, 0, 1, 8, 9, 4, 5, 12, 13),
+          __builtin_shufflevector(hi01, hi23, 0, 1, 8, 9, 4, 5, 12, 13),
+          __builtin_shufflevector(lo01, lo23, 2, 3, 10, 11, 6, 7, 14, 15)};
+}
 #endif
-void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
-  // Gather (lanes past `count` repeat bond ids[0]: computed, never stored). Each lane
-  // vector is built from its four scalars in registers, not lane by lane through memory
-  // (a wide load of narrow stores still in flight stalls on store forwarding).
-  static_assert(W == 4, "the gather below spells out four lanes");
+
+/// A pack's bond constants (BondHot), one lane per bond.
+template <class D>
+struct HotLanes {
+  D kn, rest, cn, cb, rbar, ri, rj, inv_r, inv_area;
+};
+template <int W>
+inline HotLanes<typename Lanes<W>::D> gatherHot(const BondHot* hot, const std::uint32_t* b) {
+  using D = typename Lanes<W>::D;
+  const auto seq = std::make_index_sequence<W>();
+  const auto field = [&](double BondHot::*f) {
+    return lanesOf<D>([&](int l) { return hot[b[l]].*f; }, seq);
+  };
+  return {field(&BondHot::normal_stiffness), field(&BondHot::rest_length),
+          field(&BondHot::normal_damping),   field(&BondHot::bend_damping),
+          field(&BondHot::radius),           field(&BondHot::radius_i),
+          field(&BondHot::radius_j),         field(&BondHot::inv_radius),
+          field(&BondHot::inv_area)};
+}
+#if defined(ICEDEM_BOND_AVX512)
+// The 8-lane version reads the eight doubles from rest_length to inv_area of each record as
+// one row and transposes the 8 × 8 block.
+static_assert(offsetof(BondHot, normal_damping) == offsetof(BondHot, rest_length) + 8 &&
+                  offsetof(BondHot, bend_damping) == offsetof(BondHot, rest_length) + 16 &&
+                  offsetof(BondHot, radius) == offsetof(BondHot, rest_length) + 24 &&
+                  offsetof(BondHot, radius_i) == offsetof(BondHot, rest_length) + 32 &&
+                  offsetof(BondHot, radius_j) == offsetof(BondHot, rest_length) + 40 &&
+                  offsetof(BondHot, inv_radius) == offsetof(BondHot, rest_length) + 48 &&
+                  offsetof(BondHot, inv_area) == offsetof(BondHot, rest_length) + 56,
+              "gatherHot<8> reads rest_length..inv_area as eight consecutive doubles");
+template <>
+ICEDEM_AVX512 inline HotLanes<D8> gatherHot<8>(const BondHot* hot, const std::uint32_t* b) {
+  D8 r[8];
+  for (int l = 0; l < 8; ++l) r[l] = reinterpret_cast<D8>(_mm512_loadu_pd(&hot[b[l]].rest_length));
+  // Rows (bonds) to columns (fields) in three rounds of shuffles.
+  D8 t[8], u[8];
+  for (int p = 0; p < 4; ++p) {
+    t[2 * p] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    t[2 * p + 1] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  // u[q]: fields {0,4}, {2,6}, {1,5}, {3,7} of bonds 0..3 (q < 4) or 4..7 (q ≥ 4).
+  for (int h = 0; h < 2; ++h) {
+    const D8 &e0 = t[4 * h], &o0 = t[4 * h + 1], &e1 = t[4 * h + 2], &o1 = t[4 * h + 3];
+    u[4 * h] = __builtin_shufflevector(e0, e1, 0, 1, 8, 9, 4, 5, 12, 13);
+    u[4 * h + 1] = __builtin_shufflevector(e0, e1, 2, 3, 10, 11, 6, 7, 14, 15);
+    u[4 * h + 2] = __builtin_shufflevector(o0, o1, 0, 1, 8, 9, 4, 5, 12, 13);
+    u[4 * h + 3] = __builtin_shufflevector(o0, o1, 2, 3, 10, 11, 6, 7, 14, 15);
+  }
+  const auto low = [](D8 x, D8 y) {
+    return __builtin_shufflevector(x, y, 0, 1, 2, 3, 8, 9, 10, 11);
+  };
+  const auto high = [](D8 x, D8 y) {
+    return __builtin_shufflevector(x, y, 4, 5, 6, 7, 12, 13, 14, 15);
+  };
+  const auto seq = std::make_index_sequence<8>();
+  return {lanesOf<D8>([&](int l) { return hot[b[l]].normal_stiffness; }, seq),
+          low(u[0], u[4]),    // rest_length
+          low(u[2], u[6]),    // normal_damping
+          low(u[1], u[5]),    // bend_damping
+          low(u[3], u[7]),    // radius
+          high(u[0], u[4]),   // radius_i
+          high(u[2], u[6]),   // radius_j
+          high(u[1], u[5]),   // inv_radius
+          high(u[3], u[7])};  // inv_area
+}
+#endif
+
+/// The bond law on bonds ids[0..count) in W lanes (lanes past `count` repeat bond ids[0]:
+/// computed, never stored). Always inlined into the entry points below, which set the target.
+template <int W>
+[[gnu::always_inline]] inline void updatePack(const BondArrays& a, const std::uint32_t* ids,
+                                              int count) {
+  using D = typename Lanes<W>::D;
+  using I = typename Lanes<W>::I;
+  using V = V3<D>;
   std::uint32_t b[W], i[W], j[W];
   for (int l = 0; l < W; ++l) {
     b[l] = ids[l < count ? l : 0];
     i[l] = a.hot[b[l]].i;
     j[l] = a.hot[b[l]].j;
   }
-  const auto lanes = [](auto&& f) -> D { return D{f(0), f(1), f(2), f(3)}; };
-  const auto v3 = [&](const Vec3* field, const std::uint32_t* at) -> V3 {
-    return {lanes([&](int l) { return field[at[l]].x(); }),
-            lanes([&](int l) { return field[at[l]].y(); }),
-            lanes([&](int l) { return field[at[l]].z(); })};
-  };
-  const V3 xi = v3(a.position, i), xj = v3(a.position, j);
-  const V3 vi = v3(a.velocity, i), vj = v3(a.velocity, j);
-  const V3 wi = v3(a.angular_velocity, i), wj = v3(a.angular_velocity, j);
-  const V3 vdi = v3(a.damp_velocity, i), vdj = v3(a.damp_velocity, j);
-  const V3 wdi = v3(a.damp_angular_velocity, i), wdj = v3(a.damp_angular_velocity, j);
-  const V3 n_old = v3(a.normal, b);
-  V3 fs = v3(a.shear_force, b), ms = v3(a.bend_moment, b);
-  const D ri = lanes([&](int l) { return a.hot[b[l]].radius_i; });
-  const D rj = lanes([&](int l) { return a.hot[b[l]].radius_j; });
+  const auto lanes = [](auto&& f) -> D { return lanesOf<D>(f, std::make_index_sequence<W>()); };
+  const V xi = gather<W>(a.position, i), xj = gather<W>(a.position, j);
+  const V vi = gather<W>(a.velocity, i), vj = gather<W>(a.velocity, j);
+  const V wi = gather<W>(a.angular_velocity, i), wj = gather<W>(a.angular_velocity, j);
+  const V vdi = gather<W>(a.damp_velocity, i), vdj = gather<W>(a.damp_velocity, j);
+  const V wdi = gather<W>(a.damp_angular_velocity, i), wdj = gather<W>(a.damp_angular_velocity, j);
+  const V n_old = gather<W>(a.normal, b);
+  V fs = gather<W>(a.shear_force, b), ms = gather<W>(a.bend_moment, b);
   const D twist = lanes([&](int l) { return a.twist_moment[b[l]]; });
-  const D kn = lanes([&](int l) { return a.hot[b[l]].normal_stiffness; });
-  const D rest = lanes([&](int l) { return a.hot[b[l]].rest_length; });
-  const D cn = lanes([&](int l) { return a.hot[b[l]].normal_damping; });
-  const D cb = lanes([&](int l) { return a.hot[b[l]].bend_damping; });
-  const D rbar = lanes([&](int l) { return a.hot[b[l]].radius; });
-  const D inv_r = lanes([&](int l) { return a.hot[b[l]].inv_radius; });
-  const D inv_area = lanes([&](int l) { return a.hot[b[l]].inv_area; });
+  const auto [kn, rest, cn, cb, rbar, ri, rj, inv_r, inv_area] = gatherHot<W>(a.hot, b);
   const double dt = a.dt;
 
   // Stiffness of shear, twist and bending from k̄_n A, R̄ and the ratio (computeBonds).
   const D r2 = rbar * rbar;
   const D ks = kn * a.inv_ratio;
   const D kt = 0.5 * ks * r2, kb = 0.25 * kn * r2;
-  const V3 d = xj - xi;
+  const V d = xj - xi;
   const D dist = norm(d);
   const D inv_dist = 1.0 / dist;
-  const V3 n = {d.x * inv_dist, d.y * inv_dist, d.z * inv_dist};
+  const V n = {d.x * inv_dist, d.y * inv_dist, d.z * inv_dist};
 
   // Turn the stored shear force and bending moment with the bond frame: the exact
   // rotation taking n_old to n (Rodrigues with k = n_old × n, sin = |k|, cos = c) ...
   const D c = dot(n_old, n);
-  const V3 k = cross(n_old, n);
+  const V k = cross(n_old, n);
   const D inv_1c = 1.0 / (1.0 + c);
   fs = (c * fs + cross(k, fs)) + (dot(k, fs) * inv_1c) * k;
   ms = (c * ms + cross(k, ms)) + (dot(k, ms) * inv_1c) * k;
@@ -162,8 +289,8 @@ void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
   const D den = 1.0 / (1.0 + half * half);
   const D cs = (1.0 - half * half) * den, sn = 2.0 * half * den;
   const I turn = half != 0.0;
-  fs = select(turn, cs * fs + sn * cross(n, fs), fs);
-  ms = select(turn, cs * ms + sn * cross(n, ms), ms);
+  fs = select<D, I>(turn, cs * fs + sn * cross(n, fs), fs);
+  ms = select<D, I>(turn, cs * ms + sn * cross(n, ms), ms);
   fs = fs - dot(n, fs) * n;  // remove the rounding drift out of the shear plane
   ms = ms - dot(n, ms) * n;
 
@@ -179,17 +306,17 @@ void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
   ms = ms - (kb * dt) * ws;
   // [1], [2] with R̄/I = 4/(π R̄³), R̄/J = 2/(π R̄³).
   const D sigma = (fn + 4.0 * norm(ms) * inv_r) * inv_area;
-  const D tau = (norm(fs) + 2.0 * abs(mn) * inv_r) * inv_area;
+  const D tau = (norm(fs) + 2.0 * abs<D, I>(mn) * inv_r) * inv_area;
 
   // With the viscous parts (not stored; predicted full-step rates): force on i =
   // F_n n - F_s, moment on j M.
   const auto [vnd, vsd, wnd, wsd] = relativeMotion(vdi, vdj, wdi, wdj, li, lj, n);
   const D fn_tot = fn + cn * vnd;
-  const V3 fs_tot = fs - (cn * a.cs_factor) * vsd;
-  const V3 m_tot = ((mn - cb * a.ct_factor * wnd) * n + ms) - cb * wsd;
-  const V3 fi = fn_tot * n - fs_tot;
-  const V3 nxf = cross(n, fi);
-  const V3 ti = li * nxf - m_tot, tj = lj * nxf + m_tot;
+  const V fs_tot = fs - (cn * a.cs_factor) * vsd;
+  const V m_tot = ((mn - cb * a.ct_factor * wnd) * n + ms) - cb * wsd;
+  const V fi = fn_tot * n - fs_tot;
+  const V nxf = cross(n, fi);
+  const V ti = li * nxf - m_tot, tj = lj * nxf + m_tot;
 
   // Scatter.
   for (int l = 0; l < count; ++l) {
@@ -205,6 +332,68 @@ void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count) {
     a.torque_i[b] = get(ti, l);
     a.torque_j[b] = get(tj, l);
   }
+}
+
+#if defined(ICEDEM_BOND_AVX512) && !defined(__AVX2__)
+// The portable build's SIMD is SSE2 (a lane vector is two registers); on CPUs with AVX2 the
+// avx2 clone runs (bonds 1.5x faster than SSE2 on the Snow Dragon bench, docs/performance.md).
+// Neither uses FMA (-ffp-contract=off), so both give the same bits.
+__attribute__((target_clones("avx2", "default")))
+#endif
+void updatePack4(const BondArrays& a, const std::uint32_t* ids, int count) {
+  updatePack<4>(a, ids, count);
+}
+
+#if defined(ICEDEM_BOND_AVX512)
+// flatten: the 8-lane helpers that need AVX-512 (sqrt, gather) are called from the generic
+// template; inlining everything here gives them this function's target.
+ICEDEM_AVX512 __attribute__((flatten)) void updatePack8(const BondArrays& a,
+                                                        const std::uint32_t* ids, int count) {
+  updatePack<8>(a, ids, count);
+}
+#endif
+
+constexpr BondKernel kKernel4{&updatePack4, 4};
+#if defined(ICEDEM_BOND_AVX512)
+constexpr BondKernel kKernel8{&updatePack8, 8};
+#endif
+
+/// The widest kernel this CPU runs.
+const BondKernel* detected() {
+#if defined(ICEDEM_BOND_AVX512)
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl"))
+    return &kKernel8;
+#endif
+  return &kKernel4;
+}
+
+std::atomic<const BondKernel*>& chosen() {
+  static std::atomic<const BondKernel*> kernel{detected()};
+  return kernel;
+}
+
+}  // namespace
+
+const BondKernel& bondKernel() {
+  return *chosen().load(std::memory_order_relaxed);
+}
+
+bool useBondKernel(int lanes) {
+  const BondKernel* widest = detected();
+  if (lanes == 0) {
+    chosen().store(widest, std::memory_order_relaxed);
+    return true;
+  }
+  if (lanes == 4) {
+    chosen().store(&kKernel4, std::memory_order_relaxed);
+    return true;
+  }
+  if (lanes == widest->lanes) {
+    chosen().store(widest, std::memory_order_relaxed);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace icedem::ice::detail

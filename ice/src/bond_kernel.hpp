@@ -1,13 +1,17 @@
-// The parallel-bond update of IceSolver::computeBonds, four bonds at a time (internal to ice/).
+// The parallel-bond update of IceSolver::computeBonds in packs of 4 or 8 bonds (internal to
+// ice/).
 //
-// updateBondPack gathers up to kBondLanes intact bonds into lane arrays, computes their
-// loads in one SIMD loop (the law of docs/model.md#parallel-bonds, paper Fig. 2a, [1], [2])
-// and scatters the results. Every lane does the same IEEE operations in the same order (no
-// FMA contraction, -ffp-contract=off), so a bond's result is bitwise the same whatever the
-// other bonds of its pack and on any SIMD width. tests/ice/bond_kernel_test.cpp checks both:
-// the grouping bitwise, and the results against the one-bond-at-a-time reference law of
-// tests/ice/bond_law_reference.hpp (written from docs/model.md) to 1e-13 of each bond's load
-// scale (the two turn the bond frame by different formulas of the same rotation).
+// A kernel gathers up to `lanes` intact bonds into lane vectors, computes their loads in one
+// SIMD pass (the law of docs/model.md#parallel-bonds, paper Fig. 2a, [1], [2]) and scatters
+// the results. Two kernels: 8 lanes in AVX-512 registers (x86-64 CPUs with AVX-512F/DQ/VL,
+// GCC builds), else 4 lanes (AVX2 or SSE2); bondKernel() is the one this CPU runs, chosen once.
+// Every lane does the same IEEE operations in the same order (no FMA contraction,
+// -ffp-contract=off), so a bond's result is bitwise the same whatever the other bonds of its
+// pack, the pack's width and the SIMD instruction set. tests/ice/bond_kernel_test.cpp checks
+// that on both kernels: the grouping and the two kernels against each other bitwise, and the
+// results against the one-bond-at-a-time reference law of tests/ice/bond_law_reference.hpp
+// (written from docs/model.md) to 1e-13 of each bond's load scale (the two turn the bond frame
+// by different formulas of the same rotation).
 #pragma once
 
 #include <cstdint>
@@ -16,7 +20,7 @@
 
 namespace icedem::ice::detail {
 
-inline constexpr int kBondLanes = 4;
+inline constexpr int kMaxBondLanes = 8;  ///< the widest pack of any kernel
 
 /// Raw arrays and constants the bond kernel reads and writes ([N] per particle, [M] per bond).
 struct BondArrays {
@@ -46,7 +50,20 @@ struct BondArrays {
   double ct_factor;  ///< c_t / c_b = √(2/ratio)
 };
 
-/// Updates bonds ids[0..count), 1 ≤ count ≤ kBondLanes, all intact.
-void updateBondPack(const BondArrays& a, const std::uint32_t* ids, int count);
+/// A bond kernel: update(a, ids, count) updates bonds ids[0..count), 1 ≤ count ≤ lanes, all
+/// intact.
+struct BondKernel {
+  void (*update)(const BondArrays& a, const std::uint32_t* ids, int count);
+  int lanes;  ///< bonds per pack: 4 or 8
+};
+
+/// The kernel computeBonds uses: the widest this CPU runs (detected once), unless
+/// useBondKernel chose another. The results are the same bits either way.
+const BondKernel& bondKernel();
+
+/// Makes every solver use the kernel of `lanes` lanes (4 always exists; 8 with AVX-512), or
+/// the detected one for lanes = 0. False (nothing changed) if this CPU or build has no such
+/// kernel. For tests and benchmarks: not meant to be called while a solver steps.
+bool useBondKernel(int lanes);
 
 }  // namespace icedem::ice::detail

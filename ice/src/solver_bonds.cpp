@@ -1,5 +1,5 @@
 // IceSolver's bond stage (solver.hpp): the bond constants from the scene, and computeBonds,
-// the parallel bonds of paper Fig. 2a four at a time (bond_kernel.hpp).
+// the parallel bonds of paper Fig. 2a in packs of 4 or 8 (bond_kernel.hpp).
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -145,20 +145,21 @@ void IceSolver::computeBonds() {
   const std::int64_t items =
       sleeping ? static_cast<std::int64_t>(active_bonds_.size()) : std::int64_t(bond_hot_.size());
   constexpr std::int64_t kBondChunk = 256;
+  const detail::BondKernel kernel = detail::bondKernel();
   auto chunk = [&](std::int64_t c) {
-    std::uint32_t ids[detail::kBondLanes];
+    std::uint32_t ids[detail::kMaxBondLanes];
     int k = 0;
     const std::int64_t end = std::min(items, (c + 1) * kBondChunk);
     for (std::int64_t p = c * kBondChunk; p < end; ++p) {
       const auto b = list ? list[p] : static_cast<std::uint32_t>(p);
       if (!intact[b]) continue;
       ids[k++] = b;
-      if (k == detail::kBondLanes) {
-        detail::updateBondPack(arrays, ids, k);
+      if (k == kernel.lanes) {
+        kernel.update(arrays, ids, k);
         k = 0;
       }
     }
-    if (k > 0) detail::updateBondPack(arrays, ids, k);
+    if (k > 0) kernel.update(arrays, ids, k);
   };
   parallelFor((items + kBondChunk - 1) / kBondChunk, par_.perChunk(kBondChunk), chunk);
 
