@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <utility>
 #if defined(__SSE2__)
@@ -174,6 +175,60 @@ ICEDEM_AVX512 inline V3<D8> gather<8>(const Vec3* field, const std::uint32_t* at
 }
 #endif
 
+/// A full pack of consecutive bonds ids[l] = ids[0] + l: their per-bond arrays are read and
+/// written as whole vectors (the 8-lane kernel; the 4-lane one always goes lane by lane).
+template <int W>
+inline bool isRun(const std::uint32_t* ids, int count) {
+  if (W != 8 || count != W) return false;
+  bool run = true;
+  for (int l = 1; l < W; ++l) run &= ids[l] == ids[0] + static_cast<std::uint32_t>(l);
+  return run;
+}
+
+/// field[b0 + l] of lanes l = 0..W-1 (consecutive bonds): lane by lane, or for 8 lanes three
+/// vector loads and the stride-3 deinterleave in six two-source permutes.
+template <int W>
+inline V3<typename Lanes<W>::D> loadRun(const Vec3* field) {
+  using D = typename Lanes<W>::D;
+  const auto seq = std::make_index_sequence<W>();
+  return {lanesOf<D>([&](int l) { return field[l].x(); }, seq),
+          lanesOf<D>([&](int l) { return field[l].y(); }, seq),
+          lanesOf<D>([&](int l) { return field[l].z(); }, seq)};
+}
+/// field[b0 + l] = v lane by lane, or for 8 lanes the interleave and three vector stores.
+template <int W>
+inline void storeRun(Vec3* field, const V3<typename Lanes<W>::D>& v) {
+  for (int l = 0; l < W; ++l) field[l] = get(v, l);
+}
+#if defined(ICEDEM_BOND_AVX512)
+template <>
+ICEDEM_AVX512 inline V3<D8> loadRun<8>(const Vec3* field) {
+  // in0 = x0 y0 z0 x1 y1 z1 x2 y2, in1 = z2 x3 y3 z3 x4 y4 z4 x5, in2 = y5 z5 x6 y6 z6 x7 y7 z7
+  D8 in0, in1, in2;
+  std::memcpy(&in0, field[0].data(), sizeof(D8));
+  std::memcpy(&in1, field[0].data() + 8, sizeof(D8));
+  std::memcpy(&in2, field[0].data() + 16, sizeof(D8));
+  const D8 x = __builtin_shufflevector(in0, in1, 0, 3, 6, 9, 12, 15, 0, 0);
+  const D8 y = __builtin_shufflevector(in0, in1, 1, 4, 7, 10, 13, 0, 0, 0);
+  const D8 z = __builtin_shufflevector(in0, in1, 2, 5, 8, 11, 14, 0, 0, 0);
+  return {__builtin_shufflevector(x, in2, 0, 1, 2, 3, 4, 5, 10, 13),
+          __builtin_shufflevector(y, in2, 0, 1, 2, 3, 4, 8, 11, 14),
+          __builtin_shufflevector(z, in2, 0, 1, 2, 3, 4, 9, 12, 15)};
+}
+template <>
+ICEDEM_AVX512 inline void storeRun<8>(Vec3* field, const V3<D8>& v) {
+  const D8 xy0 = __builtin_shufflevector(v.x, v.y, 0, 8, 0, 1, 9, 0, 2, 10);
+  const D8 xy1 = __builtin_shufflevector(v.x, v.y, 0, 3, 11, 0, 4, 12, 0, 5);
+  const D8 xy2 = __builtin_shufflevector(v.x, v.y, 13, 0, 6, 14, 0, 7, 15, 0);
+  const D8 out0 = __builtin_shufflevector(xy0, v.z, 0, 1, 8, 3, 4, 9, 6, 7);
+  const D8 out1 = __builtin_shufflevector(xy1, v.z, 10, 1, 2, 11, 4, 5, 12, 7);
+  const D8 out2 = __builtin_shufflevector(xy2, v.z, 0, 13, 2, 3, 14, 5, 6, 15);
+  std::memcpy(field[0].data(), &out0, sizeof(D8));
+  std::memcpy(field[0].data() + 8, &out1, sizeof(D8));
+  std::memcpy(field[0].data() + 16, &out2, sizeof(D8));
+}
+#endif
+
 /// A pack's bond constants (BondHot), one lane per bond.
 template <class D>
 struct HotLanes {
@@ -260,9 +315,17 @@ template <int W>
   const V wi = gather<W>(a.angular_velocity, i), wj = gather<W>(a.angular_velocity, j);
   const V vdi = gather<W>(a.damp_velocity, i), vdj = gather<W>(a.damp_velocity, j);
   const V wdi = gather<W>(a.damp_angular_velocity, i), wdj = gather<W>(a.damp_angular_velocity, j);
-  const V n_old = gather<W>(a.normal, b);
-  V fs = gather<W>(a.shear_force, b), ms = gather<W>(a.bend_moment, b);
-  const D twist = lanes([&](int l) { return a.twist_moment[b[l]]; });
+  // The bond's own state: whole vectors for a run of consecutive bonds.
+  const bool run = isRun<W>(ids, count);
+  const std::uint32_t b0 = b[0];
+  const V n_old = run ? loadRun<W>(a.normal + b0) : gather<W>(a.normal, b);
+  V fs = run ? loadRun<W>(a.shear_force + b0) : gather<W>(a.shear_force, b);
+  V ms = run ? loadRun<W>(a.bend_moment + b0) : gather<W>(a.bend_moment, b);
+  D twist;
+  if (run)
+    std::memcpy(&twist, a.twist_moment + b0, sizeof(D));
+  else
+    twist = lanes([&](int l) { return a.twist_moment[b[l]]; });
   const auto [kn, rest, cn, cb, rbar, ri, rj, inv_r, inv_area] = gatherHot<W>(a.hot, b);
   const double dt = a.dt;
 
@@ -319,6 +382,19 @@ template <int W>
   const V ti = li * nxf - m_tot, tj = lj * nxf + m_tot;
 
   // Scatter.
+  if (run) {
+    storeRun<W>(a.normal + b0, n);
+    storeRun<W>(a.shear_force + b0, fs);
+    storeRun<W>(a.bend_moment + b0, ms);
+    storeRun<W>(a.force + b0, fi);
+    storeRun<W>(a.torque_i + b0, ti);
+    storeRun<W>(a.torque_j + b0, tj);
+    std::memcpy(a.normal_force + b0, &fn, sizeof(D));
+    std::memcpy(a.twist_moment + b0, &mn, sizeof(D));
+    std::memcpy(a.sigma_max + b0, &sigma, sizeof(D));
+    std::memcpy(a.tau_max + b0, &tau, sizeof(D));
+    return;
+  }
   for (int l = 0; l < count; ++l) {
     const std::uint32_t b = ids[l];
     a.normal[b] = get(n, l);
