@@ -5,12 +5,15 @@
 // The second argument is the packing: 0 the hexagonal lattice (IceParams' default), 1 the
 // random packing with the default ice.size_spread (docs/model.md#packing; the default of
 // every case), to compare the kernels' cost per bond and per pair (`bonds`, `pairs`: divide
-// the CPU column by them). Figures are recorded in docs/performance.md.
+// the CPU column by them). BM_BondKernel/<lanes>/<packing> is BM_Bonds on one thread with
+// the 4- or the 8-lane bond kernel (ice/src/bond_kernel.hpp; 8 needs AVX-512), to compare
+// the two in one binary. Figures are recorded in docs/performance.md.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 #include <vector>
 
+#include "../ice/src/bond_kernel.hpp"
 #include "icedem/ice/solver.hpp"
 
 using namespace icedem::ice;
@@ -84,6 +87,20 @@ void BM_Bonds(benchmark::State& state) {
       static_cast<double>(ice.bondModel().size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+void BM_BondKernel(benchmark::State& state) {
+  IceSolver& ice = sheet(state);
+  ice.setThreads(1);
+  if (!detail::useBondKernel(static_cast<int>(state.range(0)))) {
+    state.SkipWithError("no such bond kernel on this CPU or build");
+    return;
+  }
+  for (auto _ : state) ice.computeBonds();
+  detail::useBondKernel(0);
+  setCounters(state, ice);
+  state.counters["bonds_per_second"] = benchmark::Counter(
+      static_cast<double>(ice.bondModel().size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void BM_Contacts(benchmark::State& state) {
   IceSolver& ice = sheet(state);
   ice.setThreads(static_cast<int>(state.range(0)));
@@ -116,6 +133,10 @@ BENCHMARK(BM_FullStep)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 BENCHMARK(BM_Bonds)->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BondKernel)
+    ->ArgsProduct({{4, 8}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Contacts)->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighbourRebuild)
     ->ArgsProduct({{1, 2}, {0, 1}})
