@@ -1,6 +1,9 @@
 // The bond law of docs/model.md#parallel-bonds on packs of bonds (bond_kernel.hpp for the
 // contract): one template on the lane count W, instantiated with W = 4 (the portable and avx2
-// builds) and W = 8 (AVX-512, on x86-64 with GCC).
+// builds) and W = 8 (AVX-512, on x86-64 with GCC). The 8-lane instance gathers with masked
+// loads and in-register transposes and reads and writes a pack of consecutive bonds as whole
+// vectors; the values, and so the bits, are those of the lane-by-lane gather
+// (docs/performance.md#bond-kernel-in-packs-of-eight).
 // Compiled with -fno-math-errno (ice/CMakeLists.txt) so that sqrt vectorises; the results
 // are the same, only errno is not set.
 #include "bond_kernel.hpp"

@@ -137,7 +137,8 @@ void IceSolver::computeBonds() {
   const std::uint8_t* intact = bs.intact.data();
 
   // Chunks of kBondChunk bonds (of all bonds, or of the active list with sleeping), each
-  // updated in packs of its intact bonds; broken bonds exert nothing and are skipped. A
+  // updated in packs of its intact bonds, as many as the kernel has lanes; broken bonds
+  // exert nothing and are skipped. A
   // bond's result does not depend on its pack (bond_kernel.hpp), so any split is bitwise
   // the same.
   const bool sleeping = sleep_params_.enabled;
