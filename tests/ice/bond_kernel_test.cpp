@@ -337,7 +337,9 @@ TEST(BondKernel, TheEightLaneKernelGivesTheFourLaneBits) {
     expectSameBits(four.ice, eight.ice, intact, what.c_str());
     // Broken bonds were not touched.
     for (std::uint32_t b = 0; b < kBonds; ++b) {
-      if (!intact(b)) EXPECT_EQ(eight.ice.bondState().sigma_max[b], 0.0) << b;
+      if (!intact(b)) {
+        EXPECT_EQ(eight.ice.bondState().sigma_max[b], 0.0) << b;
+      }
     }
   }
 }
