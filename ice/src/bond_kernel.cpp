@@ -238,7 +238,8 @@ struct HotLanes {
   D kn, rest, cn, cb, rbar, ri, rj, inv_r, inv_area;
 };
 template <int W>
-inline HotLanes<typename Lanes<W>::D> gatherHot(const BondHot* hot, const std::uint32_t* b) {
+[[gnu::always_inline]] inline HotLanes<typename Lanes<W>::D> gatherHot(const BondHot* hot,
+                                                                       const std::uint32_t* b) {
   using D = typename Lanes<W>::D;
   const auto seq = std::make_index_sequence<W>();
   const auto field = [&](double BondHot::*f) {
