@@ -138,9 +138,8 @@ void IceSolver::computeBonds() {
 
   // Chunks of kBondChunk bonds (of all bonds, or of the active list with sleeping), each
   // updated in packs of its intact bonds, as many as the kernel has lanes; broken bonds
-  // exert nothing and are skipped. A
-  // bond's result does not depend on its pack (bond_kernel.hpp), so any split is bitwise
-  // the same.
+  // exert nothing and are skipped. A bond's result does not depend on its pack
+  // (bond_kernel.hpp), so any split is bitwise the same.
   const bool sleeping = sleep_params_.enabled;
   const std::uint32_t* list = sleeping ? active_bonds_.data() : nullptr;
   const std::int64_t items =
