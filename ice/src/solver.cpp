@@ -148,8 +148,8 @@ std::uint32_t IceSolver::intactBondCount() const {
 }
 
 void IceSolver::setThreads(int n) {
-  par_.threads = n > 0 ? n : omp_get_num_procs();
-  if (par_.threads < 1) par_.threads = 1;
+  const int threads = std::max(1, n > 0 ? n : omp_get_num_procs());
+  for (auto& p : par_) p.threads = threads;
 }
 
 TimeStepLimit IceSolver::stableTimeStep(double step_fraction) const {
@@ -301,7 +301,7 @@ void IceSolver::beginStep() {
     return have_list && (x[i] - built[i]).squaredNorm() > limit2;
   };
   // The awake particles only with sleeping on (asleep: v = ω = F = 0, x where it was).
-  const bool moved = parallelAnySome(awakeSubset(), n, par_, body);
+  const bool moved = parallelAnySome(awakeSubset(), n, par(Phase::Neighbours), body);
   if (moved || !have_list) rebuildContacts();
   if (sleeping && lists_dirty_) rebuildActiveLists();
 }

@@ -161,14 +161,15 @@ void IceSolver::computeBonds() {
     }
     if (k > 0) kernel.update(arrays, ids, k);
   };
-  parallelFor((items + kBondChunk - 1) / kBondChunk, par_.perChunk(kBondChunk), chunk);
+  parallelFor((items + kBondChunk - 1) / kBondChunk, par(Phase::Bonds).perChunk(kBondChunk), chunk);
 
   // Broken bonds exert nothing.
   const PairResults results{bond_inc_offset_.data(), bond_inc_.data(), bond_force_.data(),
                             bond_torque_i_.data(), bond_torque_j_.data()};
   gatherPairs(
       results, [&](std::uint32_t b) { return intact[b] != 0; }, awakeSubset(),
-      static_cast<std::int64_t>(model_.size()), par_, state_.force.data(), state_.torque.data());
+      static_cast<std::int64_t>(model_.size()), par(Phase::Bonds), state_.force.data(),
+      state_.torque.data());
 }
 
 }  // namespace icedem::ice

@@ -26,7 +26,7 @@ void IceSolver::rebuildContacts() {
   std::swap(old_tangential_, contacts_.tangential);
   std::swap(old_overlap_, contacts_.overlap);
   std::swap(old_contact_force_, contact_force_);
-  neighbours_.build(state_.position, model_.radius, skin_, par_);
+  neighbours_.build(state_.position, model_.radius, skin_, par(Phase::Neighbours));
   installContactPairs(true);
 }
 
@@ -79,7 +79,7 @@ void IceSolver::installContactPairs(bool carry_history) {
   const double* inv_m = model_.inv_mass.data();
   const bool carry = carry_history && old_offsets_.size() == static_cast<std::size_t>(n) + 1;
   const auto ni = static_cast<std::int64_t>(n);
-  parallelFor(ni, par_, [&](std::int64_t ii) {
+  parallelFor(ni, par(Phase::Neighbours), [&](std::int64_t ii) {
     const auto i = static_cast<std::uint32_t>(ii);
     for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
       const std::uint32_t j = nb[k];
@@ -171,13 +171,14 @@ void IceSolver::computeContacts() {
     ti_out[p] = li * nxf;
     tj_out[p] = lj * nxf;
   };
-  parallelForSome(sleeping ? &active_contacts_ : nullptr, count, par_, pair_kernel);
+  parallelForSome(sleeping ? &active_contacts_ : nullptr, count, par(Phase::Contacts), pair_kernel);
 
   // Pairs apart exert nothing.
   const PairResults results{contact_inc_offset_.data(), contact_inc_.data(), f_out, ti_out, tj_out};
   gatherPairs(
       results, [&](std::uint32_t p) { return !(overlap[p] <= 0.0); }, awakeSubset(),
-      static_cast<std::int64_t>(model_.size()), par_, state_.force.data(), state_.torque.data());
+      static_cast<std::int64_t>(model_.size()), par(Phase::Contacts), state_.force.data(),
+      state_.torque.data());
 }
 
 }  // namespace icedem::ice

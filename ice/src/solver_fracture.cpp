@@ -29,7 +29,7 @@ void IceSolver::breakBonds(double time, std::vector<BondBreak>& breaks) {
   auto over = [&](std::int64_t b) { return intact[b] && !(sigma[b] < st && tau[b] < ss); };
   std::uint8_t* flagged = break_chunks_.data();
   const auto chunks = static_cast<std::int64_t>(break_chunks_.size());
-  parallelFor(chunks, par_.perChunk(kBreakChunk), [&](std::int64_t c) {
+  parallelFor(chunks, par(Phase::Fracture).perChunk(kBreakChunk), [&](std::int64_t c) {
     std::uint8_t any = 0;
     const std::int64_t end = std::min(count, (c + 1) * kBreakChunk);
     for (std::int64_t b = c * kBreakChunk; b < end; ++b) any |= over(b);
@@ -73,7 +73,7 @@ StepCheck IceSolver::check() const {
            v[i].norm() * dt > 0.1 * rad[i];
   };
   const auto n = static_cast<std::int64_t>(model_.size());
-  const std::int64_t i = firstWhere(n, par_, bad);
+  const std::int64_t i = firstWhere(n, par(Phase::Check), bad);
   if (i < n) {
     out.ok = false;
     out.particle = static_cast<std::uint32_t>(i);
@@ -98,7 +98,7 @@ StepCheck IceSolver::check() const {
     return overlap[p] > 0.5 * std::min(rad[a], rad[b]);
   };
   const auto count = static_cast<std::int64_t>(contacts_.pairs.size());
-  const std::int64_t p = firstWhere(count, par_, deep);
+  const std::int64_t p = firstWhere(count, par(Phase::Check), deep);
   if (p < count) {
     const auto [a, b] = pairs[p];
     const double limit = 0.5 * std::min(rad[a], rad[b]);

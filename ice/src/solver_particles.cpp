@@ -130,10 +130,10 @@ void IceSolver::computeWater() {
       T[i] -= (k_rot * r2 * r2 * r * frac * std::sqrt(w2)) * w[i];
     }
   };
-  parallelForSome(awakeSubset(), n, par_, body);
+  parallelForSome(awakeSubset(), n, par(Phase::Water), body);
   if (!any_front.load(std::memory_order_relaxed)) return;
   std::uint8_t* set = flood_.flooded.data();
-  parallelFor(n, par_, [&](std::int64_t i) {
+  parallelFor(n, par(Phase::Water), [&](std::int64_t i) {
     if (progress[i] >= 1.0) set[i] = 1;
   });
 }
@@ -210,7 +210,7 @@ void IceSolver::integrate(double dt) {
       q[i] = qn;
     }
   };
-  parallelForSome(awakeSubset(), n, par_, body);
+  parallelForSome(awakeSubset(), n, par(Phase::Integrate), body);
   dt_prev_ = dt;
 }
 

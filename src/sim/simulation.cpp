@@ -720,11 +720,27 @@ RunOutcome Simulation::run() {
   };
 
   if (!s.resumed) s.writeSnapshot();
+  // The tuner's units: the ice's phases (0 .. kPhaseCount-1, ice::Phase order), then the hull
+  // coupling.
+  constexpr int kHullUnit = ice::kPhaseCount;
   SplitTuner tuner(
-      s.options.tune_split && s.options.parallel_threshold < 0 && s.threads > 1, [&s](bool low) {
-        s.ice.setParallelThreshold(low ? SplitTuner::kLowThreshold : ice::kParallelMinItems);
+      s.options.tune_split && s.options.parallel_threshold < 0 && s.threads > 1, kHullUnit + 1,
+      [&s](SplitTuner::Mask low) {
+        const auto isLow = [low](int u) { return (low >> u) & 1u; };
+        for (int u = 0; u < ice::kPhaseCount; ++u)
+          s.ice.setParallelThreshold(static_cast<ice::Phase>(u),
+                                     isLow(u) ? SplitTuner::kLowThreshold : ice::kParallelMinItems);
         s.coupling->setParallelThreshold(
-            low ? SplitTuner::kLowThreshold : coupling::HullIceCoupling::kDefaultParallelThreshold);
+            isLow(kHullUnit) ? SplitTuner::kLowThreshold
+                             : coupling::HullIceCoupling::kDefaultParallelThreshold);
+      },
+      [&s] {
+        SplitTuner::UnitSeconds t{};
+        const auto& ice = s.ice.phaseTimes();
+        for (int u = 0; u < ice::kPhaseCount; ++u) t[u] = ice.of(static_cast<ice::Phase>(u));
+        const auto& hull = s.coupling->times();
+        t[kHullUnit] = hull.query + hull.narrow + hull.force;
+        return t;
       });
   tuner.begin(s.output_seconds);
   RecentRate rate;  // the progress line's steps/s: the last 10 s of wall time
@@ -776,8 +792,10 @@ RunOutcome Simulation::run() {
     }
   }
   if (tuner.enabled())
-    spdlog::debug("loop threshold: {} of {} steps on the low one ({} items)", tuner.lowSteps(),
-                  s.steps, SplitTuner::kLowThreshold);
+    spdlog::debug(
+        "loop threshold: {} of {} steps with some phase on the low one ({} items; "
+        "last phase mask {:#x})",
+        tuner.lowSteps(), s.steps, SplitTuner::kLowThreshold, tuner.mask());
   s.checkOrThrow();
   s.writeLoadRow();
   if (!stopped) s.writePanelRow();  // the last, shorter panel interval (a stopped run resumes it)

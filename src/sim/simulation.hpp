@@ -43,7 +43,8 @@ struct RunOptions {
   /// case exercises every thread.
   std::int64_t parallel_threshold = -1;
   /// With parallel_threshold < 0 and more than one thread: time the libraries' default loop
-  /// threshold against a low one during the run and keep the faster (split_tuner.hpp). Off
+  /// threshold against a low one during the run and keep, per phase, the faster
+  /// (split_tuner.hpp). Off
   /// by default so that tests and `icedem bench` time one fixed split; `icedem run` sets it.
   bool tune_split = false;
 };

@@ -1,13 +1,18 @@
-// Chooses, while a run goes, the threshold from which the step's loops use the threads: the
-// libraries' defaults (loops of a few thousand items and more) or a low one (64 items), by
-// timing a stretch of steps in each (the low one cut short once it is the slower). Measured on
-// the 2-vCPU machine for the demo's 612 spheres (docs/performance.md#small-sheets): the low
-// threshold is 1.5-1.9x faster when the cores are idle and 4-30x slower when other jobs load
-// them (every fork/join then waits for a scheduler slice), so neither is right everywhere. The
-// results do not depend on the split (every item is computed by one thread, sums are in a fixed
-// order: docs/architecture.md#one-time-step), so the choice changes only the wall time.
+// Chooses, while a run goes, from which loop size each phase of the step uses the threads: the
+// libraries' defaults (loops of a few thousand items and more) or a low threshold (64 items), per
+// phase ("unit": the ice's phases and the hull coupling). It times a stretch of steps on the
+// defaults and one with every unit on the low threshold (cut short once it is the slower as a
+// whole), reads each unit's own time per step in both, and keeps the low threshold for the units
+// that were clearly faster on it (by kMargin). Measured on the 2-vCPU machine for the demo's 612
+// spheres (docs/performance.md#small-sheets): the bond and water phases gain from the threads, the
+// light ones (integration, the checks, contacts) lose, since a fork/join costs 2 us there; and on
+// loaded cores every fork/join waits for a scheduler slice, so no fixed split is right
+// everywhere. The results do not depend on the split (every item is computed by one thread, sums
+// are in a fixed order: docs/architecture.md#one-time-step), so the choice changes only the wall
+// time.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -17,33 +22,48 @@ namespace icedem::app {
 class SplitTuner {
  public:
   using Clock = std::chrono::steady_clock;
-  static constexpr long kTrialSteps = 256;      ///< steps timed in each threshold
+  static constexpr long kTrialSteps = 256;      ///< steps timed in each trial
   static constexpr long kFirstHold = 4096;      ///< steps on the winner before re-timing
   static constexpr long kLongestHold = 262144;  ///< the hold doubles while the winner stays
   static constexpr std::int64_t kLowThreshold = 64;
+  static constexpr int kMaxUnits = 16;
+  /// A unit takes the low threshold when its time per step there is below this fraction of
+  /// its time on the defaults.
+  static constexpr double kMargin = 0.9;
+  /// Bit u set: unit u runs on the low threshold.
+  using Mask = std::uint32_t;
+  /// Each unit's accumulated wall time so far, s (monotone between calls).
+  using UnitSeconds = std::array<double, kMaxUnits>;
 
-  /// apply(true): the low threshold; apply(false): the libraries' defaults. Disabled: never
-  /// calls apply.
-  SplitTuner(bool enabled, std::function<void(bool low)> apply)
-      : enabled_(enabled), apply_(std::move(apply)) {}
+  /// units: how many units (at most kMaxUnits). apply(mask): the low threshold for the units in
+  /// mask, the defaults for the others. unit_seconds(): each unit's time so far. Disabled:
+  /// never calls either.
+  SplitTuner(bool enabled, int units, std::function<void(Mask)> apply,
+             std::function<UnitSeconds()> unit_seconds)
+      : enabled_(enabled && units > 0 && units <= kMaxUnits),
+        all_(units >= 32 ? ~Mask{0} : (Mask{1} << units) - 1),
+        units_(units),
+        apply_(std::move(apply)),
+        unit_seconds_(std::move(unit_seconds)) {}
 
   bool enabled() const { return enabled_; }
-  /// Steps run so far on the low threshold.
+  /// Steps run so far with some unit on the low threshold.
   long lowSteps() const { return low_steps_; }
+  /// The units on the low threshold now.
+  Mask mask() const { return mask_; }
 
   /// Call once before the first step (the first trial starts here). output_seconds: the
   /// run's wall time spent writing output so far, which the trials leave out (a flush or a
   /// snapshot inside a 256-step trial would decide it).
   void begin(double output_seconds) {
-    count_ = 0;
-    start_ = Clock::now();
-    output_at_start_ = output_seconds;
+    if (!enabled_) return;
+    restart(output_seconds);
   }
 
   /// Call after every step, with the run's output time so far (as for begin).
   void afterStep(double output_seconds) {
     if (!enabled_) return;
-    if (low_) ++low_steps_;
+    if (mask_ != 0) ++low_steps_;
     ++count_;
     const auto stepSeconds = [&] {
       return std::chrono::duration<double>(Clock::now() - start_).count() -
@@ -57,48 +77,70 @@ class SplitTuner {
     const double seconds = stepSeconds();
     switch (phase_) {
       case Phase::Hold:  // re-time: the defaults first
-        setLow(false);
+        setMask(0);
         phase_ = Phase::TrialDefault;
         break;
       case Phase::TrialDefault:
         default_seconds_ = seconds;
-        setLow(true);
+        default_units_ = unitsSinceStart();
+        setMask(all_);
         phase_ = Phase::TrialLow;
         break;
       case Phase::TrialLow: {
-        const bool low_wins = !lost_early && seconds < default_seconds_;
-        hold_ = low_wins == last_winner_low_ && held_once_ ? std::min(2 * hold_, kLongestHold)
-                                                           : kFirstHold;
-        last_winner_low_ = low_wins;
+        // Per step (a trial cut short has fewer), with a margin: a unit within noise of its
+        // default time stays on the defaults, so the winner, and with it the hold, is stable.
+        Mask winner = 0;
+        const UnitSeconds low = unitsSinceStart();
+        const double per_low = 1.0 / static_cast<double>(count_);
+        const double per_default = 1.0 / static_cast<double>(kTrialSteps);
+        for (int u = 0; u < units_; ++u)
+          if (low[u] * per_low < kMargin * default_units_[u] * per_default) winner |= Mask{1} << u;
+        hold_ =
+            winner == last_winner_ && held_once_ ? std::min(2 * hold_, kLongestHold) : kFirstHold;
+        last_winner_ = winner;
         held_once_ = true;
-        setLow(low_wins);
+        setMask(winner);
         phase_ = Phase::Hold;
         break;
       }
     }
-    count_ = 0;
-    start_ = Clock::now();
-    output_at_start_ = output_seconds;
+    restart(output_seconds);
   }
 
  private:
   enum class Phase { TrialDefault, TrialLow, Hold };
-  void setLow(bool low) {
-    if (low != low_) apply_(low);
-    low_ = low;
+  void setMask(Mask mask) {
+    if (mask != mask_) apply_(mask);
+    mask_ = mask;
+  }
+  void restart(double output_seconds) {
+    count_ = 0;
+    start_ = Clock::now();
+    output_at_start_ = output_seconds;
+    units_at_start_ = unit_seconds_();
+  }
+  UnitSeconds unitsSinceStart() const {
+    UnitSeconds now = unit_seconds_();
+    for (int u = 0; u < units_; ++u) now[u] -= units_at_start_[u];
+    return now;
   }
 
   bool enabled_;
-  std::function<void(bool)> apply_;
+  Mask all_;
+  int units_;
+  std::function<void(Mask)> apply_;
+  std::function<UnitSeconds()> unit_seconds_;
   Phase phase_ = Phase::TrialDefault;
   long count_ = 0;
   long hold_ = kFirstHold;
   long low_steps_ = 0;
-  bool low_ = false;
-  bool last_winner_low_ = false;
+  Mask mask_ = 0;
+  Mask last_winner_ = 0;
   bool held_once_ = false;
   double default_seconds_ = 0.0;
   double output_at_start_ = 0.0;
+  UnitSeconds units_at_start_{};
+  UnitSeconds default_units_{};
   Clock::time_point start_ = Clock::now();
 };
 

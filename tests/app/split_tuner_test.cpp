@@ -1,6 +1,7 @@
-// Unit tests of src/sim/split_tuner.hpp: the trial schedule (the defaults timed, then the low
-// threshold, then a hold on the winner that doubles while the winner stays), and that a
-// disabled tuner never changes the split.
+// Unit tests of src/sim/split_tuner.hpp: the trial schedule (the defaults timed, then every unit
+// on the low threshold, then a hold on the units that were faster there, which doubles while the
+// same units win), the per-unit choice with its margin, and that a disabled tuner never changes
+// the split.
 #include "sim/split_tuner.hpp"
 
 #include <gtest/gtest.h>
@@ -12,40 +13,94 @@
 namespace icedem::app {
 namespace {
 
+using Mask = SplitTuner::Mask;
+
+/// Fake unit clocks: each step adds, per unit, its cost on the split the tuner has set.
+struct FakeUnits {
+  std::vector<double> on_default, on_low;  // s per step
+  Mask mask = 0;
+  SplitTuner::UnitSeconds total{};
+  void step() {
+    for (std::size_t u = 0; u < on_default.size(); ++u)
+      total[u] += ((mask >> u) & 1u) ? on_low[u] : on_default[u];
+  }
+};
+
 TEST(SplitTuner, DisabledNeverChangesTheSplit) {
   int calls = 0;
-  SplitTuner t(false, [&](bool) { ++calls; });
+  SplitTuner t(
+      false, 3, [&](Mask) { ++calls; }, [] { return SplitTuner::UnitSeconds{}; });
   t.begin(0.0);
   for (int i = 0; i < 100000; ++i) t.afterStep(0.0);
   EXPECT_EQ(calls, 0);
   EXPECT_EQ(t.lowSteps(), 0);
 }
 
-TEST(SplitTuner, TimesBothThenHoldsTheWinnerAndRetimes) {
-  std::vector<std::pair<long, bool>> applied;  // (step, low)
+// Unit 0 is twice as fast on the low threshold, unit 1 three times slower, unit 2 within the
+// margin (5 % faster): only unit 0 is held on the low threshold.
+TEST(SplitTuner, HoldsTheUnitsThatWereFasterOnTheLowThreshold) {
+  FakeUnits f{{2e-3, 1e-3, 1e-3}, {1e-3, 3e-3, 0.95e-3}};
+  std::vector<std::pair<long, Mask>> applied;  // (step, mask)
   long step = 0;
-  SplitTuner t(true, [&](bool low) { applied.emplace_back(step, low); });
+  SplitTuner t(
+      true, 3,
+      [&](Mask m) {
+        applied.emplace_back(step, m);
+        f.mask = m;
+      },
+      [&] { return f.total; });
   t.begin(0.0);
   const long trial = SplitTuner::kTrialSteps;
-  for (; step < trial; t.afterStep(0.0)) ++step;
-  ASSERT_EQ(applied.size(), 1u) << "after the defaults' trial: the low threshold";
-  EXPECT_EQ(applied[0], std::make_pair(trial, true));
-  for (; step < 2 * trial; t.afterStep(0.0)) ++step;
-  const bool low_won = applied.size() == 1;  // the low one stays on when it won
-  // The low trial's steps (fewer when it was cut short as the slower).
-  EXPECT_GE(t.lowSteps(), 1);
-  EXPECT_LE(t.lowSteps(), trial);
-  // The hold, then the next trial starts on the defaults (a change only if the low one won).
-  for (; step < 2 * trial + SplitTuner::kFirstHold; t.afterStep(0.0)) ++step;
-  if (low_won) {
-    ASSERT_EQ(applied.size(), 2u);
-    EXPECT_EQ(applied[1], std::make_pair(2 * trial + SplitTuner::kFirstHold, false));
-  }
-  // Over a long run every switch alternates, and the low steps never exceed the steps.
-  for (; step < 3000000; t.afterStep(0.0)) ++step;
-  for (std::size_t k = 1; k < applied.size(); ++k)
-    EXPECT_NE(applied[k].second, applied[k - 1].second) << k;
+  const auto run = [&](long until) {
+    for (; step < until; t.afterStep(0.0)) ++step, f.step();
+  };
+  run(trial);
+  ASSERT_EQ(applied.size(), 1u) << "after the defaults' trial: every unit on the low one";
+  EXPECT_EQ(applied[0], std::make_pair(trial, Mask{0b111}));
+  // The low trial (cut short if its wall time, here noise, exceeds the defaults' one: the
+  // decision is per step either way).
+  while (applied.size() < 2 && step < 2 * trial) run(step + 1);
+  ASSERT_EQ(applied.size(), 2u);
+  EXPECT_EQ(applied[1].second, Mask{0b001});
+  EXPECT_EQ(t.mask(), Mask{0b001});
+  // The hold, then the next trial starts on the defaults.
+  const long hold_start = applied[1].first;
+  run(hold_start + SplitTuner::kFirstHold);
+  ASSERT_EQ(applied.size(), 3u);
+  EXPECT_EQ(applied[2], std::make_pair(hold_start + SplitTuner::kFirstHold, Mask{0}));
+  // The same winner again: the hold doubles.
+  while (applied.size() < 5 && step < hold_start + 4 * SplitTuner::kFirstHold) run(step + 1);
+  ASSERT_EQ(applied.size(), 5u);
+  EXPECT_EQ(applied[4].second, Mask{0b001});
+  run(applied[4].first + 2 * SplitTuner::kFirstHold - 1);
+  EXPECT_EQ(applied.size(), 5u) << "the second hold is twice the first";
+  run(applied[4].first + 2 * SplitTuner::kFirstHold);
+  ASSERT_EQ(applied.size(), 6u);
+  EXPECT_EQ(applied[5].second, Mask{0});
   EXPECT_LE(t.lowSteps(), step);
+  EXPECT_GT(t.lowSteps(), SplitTuner::kFirstHold);
+}
+
+// No unit faster on the low threshold (a loaded machine): the defaults are held.
+TEST(SplitTuner, KeepsTheDefaultsWhenNoUnitGains) {
+  FakeUnits f{{1e-3, 1e-3}, {30e-3, 2e-3}};
+  std::vector<Mask> applied;
+  SplitTuner t(
+      true, 2,
+      [&](Mask m) {
+        applied.push_back(m);
+        f.mask = m;
+      },
+      [&] { return f.total; });
+  t.begin(0.0);
+  for (long step = 0; step < 3 * SplitTuner::kTrialSteps; ++step) {
+    f.step();
+    t.afterStep(0.0);
+  }
+  ASSERT_EQ(applied.size(), 2u);
+  EXPECT_EQ(applied[0], Mask{0b11});
+  EXPECT_EQ(applied[1], Mask{0});
+  EXPECT_EQ(t.mask(), Mask{0});
 }
 
 // Output written inside a trial (a flush, a snapshot) does not count against it: a 40 ms
@@ -57,10 +112,12 @@ TEST(SplitTuner, OutputTimeIsLeftOutOfTheTrials) {
     while (Clock::now() < until) {
     }
   };
-  std::vector<std::pair<long, bool>> applied;
+  std::vector<std::pair<long, Mask>> applied;
   long step = 0;
   double output = 0.0;
-  SplitTuner t(true, [&](bool low) { applied.emplace_back(step, low); });
+  SplitTuner t(
+      true, 1, [&](Mask m) { applied.emplace_back(step, m); },
+      [] { return SplitTuner::UnitSeconds{}; });
   t.begin(output);
   const long trial = SplitTuner::kTrialSteps;
   for (; step < trial; t.afterStep(output)) ++step, work();

@@ -53,6 +53,16 @@ IceSolver violentSheet(int threads) {
   return s;
 }
 
+/// Positions, velocities and angular velocities bitwise equal.
+void expectSameState(const IceSolver& a, const IceSolver& b) {
+  const auto n = a.particles().size();
+  ASSERT_EQ(n, b.particles().size());
+  EXPECT_EQ(0, std::memcmp(a.state().position.data(), b.state().position.data(), n * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(a.state().velocity.data(), b.state().velocity.data(), n * sizeof(Vec3)));
+  EXPECT_EQ(0, std::memcmp(a.state().angular_velocity.data(), b.state().angular_velocity.data(),
+                           n * sizeof(Vec3)));
+}
+
 }  // namespace
 
 TEST(Solver, ResultsAreBitwiseIndependentOfTheThreadCount) {
@@ -66,15 +76,40 @@ TEST(Solver, ResultsAreBitwiseIndependentOfTheThreadCount) {
   ASSERT_GT(ba.size(), 0u);
   ASSERT_GT(a.neighbourList().builds(), 1u);
   ASSERT_EQ(ba.size(), bb.size());
-  const auto n = a.particles().size();
-  EXPECT_EQ(0, std::memcmp(a.state().position.data(), b.state().position.data(), n * sizeof(Vec3)));
-  EXPECT_EQ(0, std::memcmp(a.state().velocity.data(), b.state().velocity.data(), n * sizeof(Vec3)));
-  EXPECT_EQ(0, std::memcmp(a.state().angular_velocity.data(), b.state().angular_velocity.data(),
-                           n * sizeof(Vec3)));
+  expectSameState(a, b);
   for (size_t k = 0; k < ba.size(); ++k) {
     EXPECT_EQ(ba[k].bond, bb[k].bond);
     EXPECT_EQ(ba[k].time, bb[k].time);
   }
+}
+
+// The split is chosen per phase (icedem run's tuner puts the heavy phases of a small sheet on
+// the threads and leaves the light ones inline): each phase keeps its own threshold, and any
+// mixture gives the one-thread results bitwise.
+TEST(Solver, PerPhaseSplitGivesTheOneThreadResults) {
+  IceSolver a = violentSheet(1), b = violentSheet(2);
+  b.setParallelThreshold(kParallelMinItems);
+  b.setParallelThreshold(Phase::Bonds, 0);
+  b.setParallelThreshold(Phase::Water, 0);
+  b.setParallelThreshold(Phase::Check, 0);
+  EXPECT_EQ(b.parallel(Phase::Bonds).min_items, 0);
+  EXPECT_EQ(b.parallel(Phase::Integrate).min_items, kParallelMinItems);
+  EXPECT_EQ(b.parallel(Phase::Bonds).threads, 2);
+  std::vector<BondBreak> ba, bb;
+  const double dt = a.stableTimeStep().dt;
+  for (int k = 0; k < 1000; ++k) {
+    a.step(dt, k * dt, ba);
+    b.step(dt, k * dt, bb);
+    if (k == 500) {  // switch mid-run, as the tuner does
+      b.setParallelThreshold(Phase::Bonds, kParallelMinItems);
+      b.setParallelThreshold(Phase::Contacts, 0);
+      b.setParallelThreshold(Phase::Integrate, 0);
+      b.setParallelThreshold(Phase::Fracture, 0);
+    }
+  }
+  ASSERT_GT(ba.size(), 0u);
+  ASSERT_EQ(ba.size(), bb.size());
+  expectSameState(a, b);
 }
 
 TEST(Solver, InternalForcesBalance) {

@@ -134,6 +134,21 @@ struct StepCheck {
   std::string reason;  ///< empty when ok
 };
 
+/// The timed phases of a step (PhaseTimes has one field each). The loops of each phase have
+/// their own split (setParallelThreshold(Phase, items)): a small sheet may gain from the threads
+/// in its heavy phases and lose in its light ones (docs/performance.md#small-sheets).
+enum class Phase : std::uint8_t {
+  Neighbours,  ///< beginStep: zeroing, predicted velocities, Verlet-list upkeep
+  Contacts,
+  Bonds,
+  Water,
+  Boundary,
+  Integrate,
+  Fracture,
+  Check
+};
+inline constexpr int kPhaseCount = 8;
+
 /// Seconds spent per phase, accumulated since construction (benchmarks, `icedem bench`).
 struct PhaseTimes {
   double neighbours = 0.0;  ///< beginStep: zeroing and Verlet-list upkeep
@@ -146,6 +161,27 @@ struct PhaseTimes {
   double check = 0.0;  ///< check(): the divergence guard
   double total() const {
     return neighbours + contacts + bonds + water + boundary + integrate + fracture + check;
+  }
+  double of(Phase p) const {
+    switch (p) {
+      case Phase::Neighbours:
+        return neighbours;
+      case Phase::Contacts:
+        return contacts;
+      case Phase::Bonds:
+        return bonds;
+      case Phase::Water:
+        return water;
+      case Phase::Boundary:
+        return boundary;
+      case Phase::Integrate:
+        return integrate;
+      case Phase::Fracture:
+        return fracture;
+      case Phase::Check:
+        return check;
+    }
+    return 0.0;
   }
 };
 
@@ -377,12 +413,16 @@ class IceSolver {
 
   void setThreads(int n);  ///< 0: all cores
   /// Loops over fewer items than this run on the calling thread (a fork/join costs more
-  /// than the work); default kParallelMinItems (parallel.hpp). Tests set 0 to exercise the
-  /// threads on small scenes.
-  void setParallelThreshold(std::int64_t items) { par_.min_items = items; }
-  int threads() const { return par_.threads; }
-  /// The split of the solver's loops (parallel.hpp): threads and threshold.
-  const Parallel& parallel() const { return par_; }
+  /// than the work); default kParallelMinItems (parallel.hpp), in every phase. Tests set 0 to
+  /// exercise the threads on small scenes.
+  void setParallelThreshold(std::int64_t items) {
+    for (auto& p : par_) p.min_items = items;
+  }
+  /// The same for the loops of one phase only. No result depends on the split.
+  void setParallelThreshold(Phase phase, std::int64_t items) { par(phase).min_items = items; }
+  int threads() const { return par_[0].threads; }
+  /// The split of one phase's loops (parallel.hpp): threads and threshold.
+  const Parallel& parallel(Phase phase) const { return par_[static_cast<int>(phase)]; }
   const PhaseTimes& phaseTimes() const { return times_; }
   void resetPhaseTimes() { times_ = {}; }
   // ---- sleeping ice (file header) ----
@@ -492,9 +532,11 @@ class IceSolver {
     return sleep_params_.enabled ? &awake_ids_ : nullptr;
   }
 
-  std::uint32_t check_interval_ = 1;  ///< step() runs check() every this many steps
-  Parallel par_;                      ///< threads and threshold of every loop of the step
-  mutable PhaseTimes times_;          ///< check() is const but timed too
+  std::uint32_t check_interval_ = 1;       ///< step() runs check() every this many steps
+  std::array<Parallel, kPhaseCount> par_;  ///< threads and threshold of each phase's loops
+  Parallel& par(Phase phase) { return par_[static_cast<int>(phase)]; }
+  const Parallel& par(Phase phase) const { return par_[static_cast<int>(phase)]; }
+  mutable PhaseTimes times_;  ///< check() is const but timed too
 };
 
 }  // namespace icedem::ice
