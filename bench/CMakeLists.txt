@@ -2,6 +2,8 @@
 #   build/bench/ice_sheet_bench --benchmark_counters_tabular=true
 add_executable(ice_sheet_bench ice_sheet_bench.cpp)
 target_link_libraries(ice_sheet_bench PRIVATE icedem::ice benchmark::benchmark icedem_warnings)
+# BM_Bonds times the internal bond kernel (ice/src/bond_kernel.hpp).
+target_include_directories(ice_sheet_bench PRIVATE ${PROJECT_SOURCE_DIR}/ice/src)
 
 # Other modules' benchmarks: an owner may add bench/<module>.cmake (included here).
 file(GLOB ICEDEM_BENCH_PARTS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)

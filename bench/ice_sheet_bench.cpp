@@ -13,7 +13,7 @@
 #include <memory>
 #include <vector>
 
-#include "../ice/src/bond_kernel.hpp"
+#include "bond_kernel.hpp"
 #include "icedem/ice/solver.hpp"
 
 using namespace icedem::ice;

@@ -12,7 +12,7 @@
 // bitwise: the largest difference measured is printed. Bitwise is checked where it is
 // claimed: a bond's result does not depend on which other bonds share its pack, nor on the
 // kernel's width.
-#include "../../ice/src/bond_kernel.hpp"
+#include "bond_kernel.hpp"
 
 #include <gtest/gtest.h>
 
