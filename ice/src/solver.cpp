@@ -137,6 +137,7 @@ void IceSolver::initialise(Scene scene) {
   sleep_.awake.assign(n, 1);
   sleep_.quiet_time.assign(n, 0.0);
   sleep_.moving.assign(n, 0);
+  sleep_.asleep_load.assign(n, Vec3::Zero());
   awake_count_ = n;
   rebuildContacts();
 }

@@ -37,6 +37,7 @@ void IceSolver::setSleeping(const SleepParams& p) {
   sleep_.awake.assign(n, 1);
   sleep_.quiet_time.assign(n, 0.0);
   sleep_.moving.assign(n, 0);
+  sleep_.asleep_load.assign(n, Vec3::Zero());
   awake_count_ = n;
   lists_dirty_ = true;
   if (!p.enabled || n == 0) {
@@ -112,7 +113,18 @@ void IceSolver::restoreSleepState(const SleepState& s) {
        << " particles";
     throw std::invalid_argument(os.str());
   }
+  if (!s.asleep_load.empty() && s.asleep_load.size() != n) {
+    std::ostringstream os;
+    os << "sleep state: asleep_load has " << s.asleep_load.size() << " entries, the sheet has " << n
+       << " particles";
+    throw std::invalid_argument(os.str());
+  }
   sleep_ = s;
+  if (sleep_.asleep_load.empty()) {  // (a checkpoint without it: the restored last loads)
+    sleep_.asleep_load.assign(n, Vec3::Zero());
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (!sleep_.awake[i]) sleep_.asleep_load[i] = pairLoad(i);
+  }
   awake_count_ = 0;
   for (const std::uint8_t a : sleep_.awake) awake_count_ += a ? 1 : 0;
   lists_dirty_ = true;
@@ -147,6 +159,58 @@ void IceSolver::wake(std::uint32_t i, WakeReason why) {
   lists_dirty_ = true;
 }
 
+Vec3 IceSolver::pairLoad(std::uint32_t a) const {
+  Vec3 f = Vec3::Zero();
+  const std::uint8_t* intact = bond_state_.intact.data();
+  for (std::uint32_t k = bond_inc_offset_[a]; k < bond_inc_offset_[a + 1]; ++k) {
+    const std::uint32_t b = bond_inc_[k] & kIdMask;
+    if (!intact[b]) continue;
+    if (bond_inc_[k] & kSideJ) {
+      f -= bond_force_[b];
+    } else {
+      f += bond_force_[b];
+    }
+  }
+  const double* overlap = contacts_.overlap.data();
+  for (std::uint32_t k = contact_inc_offset_[a]; k < contact_inc_offset_[a + 1]; ++k) {
+    const std::uint32_t p = contact_inc_[k] & kIdMask;
+    if (!(overlap[p] > 0.0)) continue;  // apart: no force (a frozen pair keeps a stale one)
+    if (contact_inc_[k] & kSideJ) {
+      f -= contact_force_[p];
+    } else {
+      f += contact_force_[p];
+    }
+  }
+  return f;
+}
+
+bool IceSolver::loadChanged(std::uint32_t a) const {
+  // K: the sphere's stiffness in its softest direction, bounded below by the springs of its
+  // intact bonds (normal or shear, whichever is softer) and touching contacts (K_s).
+  double k = 0.0;
+  const std::uint8_t* intact = bond_state_.intact.data();
+  for (std::uint32_t e = bond_inc_offset_[a]; e < bond_inc_offset_[a + 1]; ++e) {
+    const std::uint32_t b = bond_inc_[e] & kIdMask;
+    if (intact[b]) k += std::min(bond_model_.normal_stiffness[b], bond_model_.shear_stiffness[b]);
+  }
+  const double k_s = params_.contact.normal_stiffness / params_.contact.stiffness_ratio;
+  const double* overlap = contacts_.overlap.data();
+  for (std::uint32_t e = contact_inc_offset_[a]; e < contact_inc_offset_[a + 1]; ++e)
+    if (overlap[contact_inc_[e] & kIdMask] > 0.0) k += k_s;
+  // |ΔF| > F_w = 2 v_s √(m K), squared.
+  const double f_w2 = 4.0 * sleep_params_.speed * sleep_params_.speed * model_.mass[a] * k;
+  return (pairLoad(a) - sleep_.asleep_load[a]).squaredNorm() > f_w2;
+}
+
+bool IceSolver::bonded(std::uint32_t a, std::uint32_t b) const {
+  for (std::uint32_t k = bond_inc_offset_[a]; k < bond_inc_offset_[a + 1]; ++k) {
+    const std::uint32_t id = bond_inc_[k] & kIdMask;
+    const auto [i, j] = bond_model_.pairs[id];
+    if ((i == b || j == b) && bond_state_.intact[id]) return true;
+  }
+  return false;
+}
+
 // Wake/sleep decisions at the start of a step (positions x_n, half-step velocities
 // v_{n-1/2}), serial in index order: deterministic and independent of the thread count.
 void IceSolver::updateSleep() {
@@ -159,13 +223,6 @@ void IceSolver::updateSleep() {
   const double vw2 = 4.0 * sp.speed * sp.speed;  // wake above 2 v_s, 2 ω_s (hysteresis)
   const double ww2 = 4.0 * sp.angular_speed * sp.angular_speed;
   auto fast = [&](std::uint32_t a) { return v[a].squaredNorm() > vw2 || w[a].squaredNorm() > ww2; };
-  // A pull or push on the sleeper above its own weight m g (it would accelerate at more than
-  // g): quasi-static loading that the speed test alone would miss. Off without gravity.
-  const double g2 = params_.gravity * params_.gravity;
-  const double* mass = model_.mass.data();
-  auto loaded = [&](std::uint32_t a, const Vec3& f) {
-    return g2 > 0.0 && f.squaredNorm() > mass[a] * mass[a] * g2;
-  };
 
   // 1. Every step: the frontier (pairs with exactly one awake end at the last list build;
   //    the awake set has not changed since). Waking is idempotent, a woken sphere has
@@ -178,7 +235,7 @@ void IceSolver::updateSleep() {
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
     if (fast(other)) {
       wake(sleeper, WakeReason::NeighbourSpeed);
-    } else if (loaded(sleeper, bond_force_[b])) {  // (last step's load)
+    } else if (loadChanged(sleeper)) {  // (last step's loads)
       wake(sleeper, WakeReason::Load);
     }
   }
@@ -191,13 +248,14 @@ void IceSolver::updateSleep() {
       wake(sleeper, WakeReason::NeighbourSpeed);
       continue;
     }
-    if (overlap[p] > 0.0 && loaded(sleeper, contact_force_[p])) {
+    if (loadChanged(sleeper)) {
       wake(sleeper, WakeReason::Load);
       continue;
     }
-    // A new contact: touching now, apart at the last contact update (overlap of step n-1).
+    // A new contact: touching now, apart at the last contact update (overlap of step n-1);
+    // not between bonded spheres (their touching is a load change, for loadChanged).
     const double sum_r = rad[i] + rad[j];
-    if (overlap[p] == 0.0 && (x[j] - x[i]).squaredNorm() < sum_r * sum_r)
+    if (overlap[p] == 0.0 && (x[j] - x[i]).squaredNorm() < sum_r * sum_r && !bonded(i, j))
       wake(sleeper, WakeReason::NewContact);
   }
 
@@ -234,7 +292,8 @@ void IceSolver::updateSleep() {
     }
     moving[i] = 0;
     if (quiet[i] < sp.quiet_time) continue;
-    awake[i] = 0;  // asleep: frozen where it is
+    awake[i] = 0;                         // asleep: frozen where it is
+    sleep_.asleep_load[i] = pairLoad(i);  // P_0 (the last step's loads)
     v[i].setZero();
     w[i].setZero();
     damp_velocity_[i].setZero();

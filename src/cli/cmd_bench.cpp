@@ -3,7 +3,10 @@
 // assets/cases/snow_dragon.toml) the ship starts with its stem at the ice edge so the hull
 // coupling is exercised from the first step; `--from DIR` starts instead from the state in
 // DIR/checkpoint.h5 (e.g. a run stopped with Ctrl-C in its steady phase: ship in the ice,
-// broken channel behind it), which is the representative state. DIR is not modified.
+// broken channel behind it), which is the representative state. DIR is not modified. With
+// --from, --set takes only the sleeping keys (solver.sleeping, solver.sleep_speed,
+// solver.sleep_time, solver.wake_distance): a checkpoint of an all-awake run then resumes
+// with sleeping on, every particle awake at the start.
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 
@@ -67,14 +70,22 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
     CaseConfig config;
     RunOptions options;
     if (!args->from_dir.empty()) {
-      if (!file.empty() || !args->overrides.empty()) {
-        throw InputError(
-            "bench --from DIR takes the case from DIR/checkpoint.h5: give no CASE "
-            "or --set with it");
+      if (!file.empty()) {
+        throw InputError("bench --from DIR takes the case from DIR/checkpoint.h5: give no CASE");
+      }
+      for (const std::string& o : args->overrides) {
+        const std::string key = o.substr(0, o.find('='));
+        if (key != "solver.sleeping" && key != "solver.sleep_speed" && key != "solver.sleep_time" &&
+            key != "solver.wake_distance") {
+          throw InputError("bench --from DIR takes the case from DIR/checkpoint.h5: --set " + o +
+                           ": only the sleeping keys (solver.sleeping, solver.sleep_speed, "
+                           "solver.sleep_time, solver.wake_distance) may change");
+        }
       }
       auto checkpoint = std::make_shared<Checkpoint>(readCheckpoint(args->from_dir));
-      config = loadCaseFromString(checkpoint->case_toml,
-                                  std::filesystem::path(args->from_dir) / "case.toml", {});
+      config =
+          loadCaseFromString(checkpoint->case_toml,
+                             std::filesystem::path(args->from_dir) / "case.toml", args->overrides);
       // Resume into a scratch copy so that DIR's results stay untouched.
       const auto results = requireResultsBeside(args->from_dir, "bench --from " + args->from_dir);
       std::filesystem::create_directories(dir);

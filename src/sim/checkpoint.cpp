@@ -250,6 +250,7 @@ void writeCheckpoint(const fs::path& dir, const Checkpoint& c) {
       g.write<std::uint8_t>("moving", s.moving);
       g.write<double>("bond_force", flat(c.bond_force), 3);
       g.write<double>("contact_force", flat(c.contact_force), 3);
+      g.write<double>("asleep_load", flat(s.asleep_load), 3);
       g.setAttribute("steps_since_check", static_cast<std::int64_t>(s.steps_since_check));
       g.setAttribute("time_since_check", s.time_since_check);
       g.setAttribute("steps", static_cast<std::int64_t>(s.steps));
@@ -431,6 +432,8 @@ Checkpoint readCheckpoint(const fs::path& dir) {
     s.moving = r.read<std::uint8_t>("sleep/moving", n, 0);
     c.bond_force = r.vec3("sleep/bond_force", m);
     c.contact_force = r.vec3("sleep/contact_force", pairs);
+    // (absent in a checkpoint of an earlier build: restoreSleepState takes the last loads)
+    if (r.contains("sleep/asleep_load")) s.asleep_load = r.vec3("sleep/asleep_load", n);
     const auto count = [&](const char* name) {
       return static_cast<std::uint64_t>(r.integer("sleep", name));
     };

@@ -419,9 +419,9 @@ struct Simulation::Impl {
       throw mismatch(
           fmt::format("its time step {:.9g} s differs from this case's {:.9g} s", cp.dt, dt));
     }
-    if (cp.sleeping != config.solver.sleeping) {
-      throw mismatch(cp.sleeping ? "it holds a sleep state, the case has solver.sleeping = false"
-                                 : "it has no sleep state, the case has solver.sleeping = true");
+    // (An all-awake checkpoint may resume with sleeping on: every particle awake at the start.)
+    if (cp.sleeping && !config.solver.sleeping) {
+      throw mismatch("it holds a sleep state, the case has solver.sleeping = false");
     }
     if (cp.git_commit != git_commit) {
       spdlog::warn(
@@ -466,8 +466,8 @@ struct Simulation::Impl {
     }
     if (cp.sleeping) {
       try {
+        ice.restoreLastLoads(cp.bond_force, cp.contact_force);  // (restoreSleepState reads them)
         ice.restoreSleepState(cp.sleep);
-        ice.restoreLastLoads(cp.bond_force, cp.contact_force);
       } catch (const std::exception& e) {
         throw mismatch(e.what());
       }

@@ -605,6 +605,23 @@ TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
   EXPECT_TRUE(fs::exists(dir / "run" / "checkpoint.h5"));
   EXPECT_EQ(fs::last_write_time(dir / "run" / "results.h5"), before) << "bench modified the run";
 
+  // The sleeping keys may be set (an all-awake checkpoint resumes with sleeping on); other
+  // keys are refused (exit 2).
+  const auto sleep_log = dir / "sleep.json";
+  ASSERT_EQ(
+      waitExit(spawn({"bench", "--from", (dir / "run").string(), "--steps", "20", "--warmup", "0",
+                      "--json", "--set", "solver.sleeping=true", "--set", "solver.sleep_time=0.01"},
+                     dir / "sleep.log", sleep_log)),
+      0)
+      << slurp(dir / "sleep.log");
+  EXPECT_TRUE(nlohmann::json::parse(slurp(sleep_log)).contains("sleeping"));
+  EXPECT_EQ(waitExit(spawn({"bench", "--from", (dir / "run").string(), "--steps", "5", "--set",
+                            "ice.thickness=1"},
+                           dir / "refused.log")),
+            2);
+  EXPECT_NE(slurp(dir / "refused.log").find("only the sleeping keys"), std::string::npos)
+      << slurp(dir / "refused.log");
+
   // A checkpoint copied without its run's results.h5: a clear input error (exit 2) that
   // names the missing file, and no scratch directory left behind.
   fs::create_directories(dir / "lone");

@@ -1,7 +1,8 @@
 // Unit tests of sleeping ice (ice/src/solver.cpp, "Sleeping ice" in solver.hpp): the derived
-// thresholds, falling asleep, waking by a moving neighbour, by a load above the weight, by the
-// wake region and by a new contact, sleeping off (or nothing asleep) = the all-awake results
-// bitwise, and thread-count independence with sleeping on.
+// thresholds, falling asleep, waking by a moving neighbour, by a load change above F_w (and not
+// by a static preload or a change below F_w), by the wake region and by a new contact, sleeping
+// off (or nothing asleep) = the all-awake results bitwise, and thread-count independence with
+// sleeping on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,6 +28,31 @@ int stepsFor(const IceSolver& s, double seconds) {
 
 bool bitwiseEqual(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+/// Nearest particle to `to` in plan.
+std::uint32_t nearest(const Scene& sc, const Vec3& to) {
+  std::uint32_t best = 0;
+  for (std::uint32_t i = 0; i < sc.model.size(); ++i)
+    if ((sc.state.position[i] - to).head<2>().norm() <
+        (sc.state.position[best] - to).head<2>().norm())
+      best = i;
+  return best;
+}
+
+/// F_w = 2 v_s √(m K) of sleeper a, evaluated here from the public state (solver.hpp header):
+/// K = Σ intact bonds min(k̄_n A, k̄_s A) + Σ touching contacts K_n / ratio.
+double wakeLoad(const IceSolver& s, std::uint32_t a) {
+  double k = 0.0;
+  const BondModel& bm = s.bondModel();
+  for (std::uint32_t b = 0; b < bm.size(); ++b)
+    if ((bm.pairs[b][0] == a || bm.pairs[b][1] == a) && s.bondState().intact[b])
+      k += std::min(bm.normal_stiffness[b], bm.shear_stiffness[b]);
+  const ContactState& c = s.contactState();
+  for (std::size_t q = 0; q < c.pairs.size(); ++q)
+    if ((c.pairs[q][0] == a || c.pairs[q][1] == a) && c.overlap[q] > 0.0)
+      k += s.params().contact.normal_stiffness / s.params().contact.stiffness_ratio;
+  return 2.0 * s.sleepParams().speed * std::sqrt(s.particles().mass[a] * k);
 }
 
 /// Explicit thresholds (the defaults are tested separately): quiet for 20 ms -> asleep.
@@ -150,10 +176,11 @@ TEST(Sleep, SleepingParticleWokenByAMovingBondedNeighbour) {
   EXPECT_GT(s.sleepState().wakes, 7u);
 }
 
-TEST(Sleep, SleepingParticleWokenByABondLoadAboveItsWeight) {
+TEST(Sleep, SleepingParticleWokenByABondLoadChange) {
   // A held (kFixed, v = 0: never fast) interior sphere is moved 0.1 mm along x once its
-  // neighbours sleep: its bonds then load them with up to k̄_n A · 0.1 mm ≈ 30 kN >> m g ≈ 1.1 kN
-  // (the incremental shear does not see a jump: only the total normal force does).
+  // neighbours sleep: its bonds then load them with k̄_n A · 0.1 mm · |cos| ≈ 15-30 kN, above
+  // their F_w ≈ 10 kN (the incremental shear does not see a jump: only the total normal force
+  // does).
   IceParams p;
   Scene sc = smallSheet(p, 8.0, 4.0);
   std::uint32_t held = 0;
@@ -176,22 +203,96 @@ TEST(Sleep, SleepingParticleWokenByABondLoadAboveItsWeight) {
   s.state().position[held].x() += 1e-4;  // normal loads 15-30 kN in all six bonds
   const double dt = s.stableTimeStep().dt;
   s.step(dt, 0.0, br);  // the bond kernel sees the move
-  // The three on the +x side are pushed into contact (a new contact wakes them at once);
-  // the three pulled on the -x side only by the load, at the next frontier check.
-  int pulled = 0;
-  for (const std::uint32_t j : bonded) {
-    if (s.state().position[j].x() > s.state().position[held].x()) continue;
-    ++pulled;
-    EXPECT_EQ(s.sleepState().awake[j], 0) << j;
-  }
-  EXPECT_EQ(pulled, 3);
+  // The three on the +x side are pushed into contact, but bonded pairs are no new contact:
+  // all six wake by the load change, at the next frontier check.
+  for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 0) << j;
   s.step(dt, dt, br);  // the frontier check sees the loads
   for (const std::uint32_t j : bonded) EXPECT_EQ(s.sleepState().awake[j], 1) << j;
   EXPECT_EQ(s.state().velocity[held].squaredNorm(), 0.0);
   const auto& by = s.sleepState().wakes_by;
-  EXPECT_EQ(by[static_cast<int>(WakeReason::Load)], 3u);        // the pulled ones
-  EXPECT_GE(by[static_cast<int>(WakeReason::NewContact)], 3u);  // the pushed ones
+  EXPECT_EQ(by[static_cast<int>(WakeReason::Load)], 6u);
+  EXPECT_EQ(by[static_cast<int>(WakeReason::NewContact)], 0u);
   EXPECT_EQ(by[0] + by[1] + by[2] + by[3], s.sleepState().wakes);
+}
+
+TEST(Sleep, AStaticPreloadDoesNotWakeASleeper) {
+  // Two held (kFixed) interior spheres 4 m apart are pulled 1 mm apart before anything
+  // sleeps, so the sheet between them settles in tension and their neighbours carry static
+  // bond loads of several times m g (an edge-held sheet under the ship's push). They fall
+  // asleep under that load and stay asleep: the wake test is on the change since then.
+  IceParams p;
+  Scene sc = smallSheet(p, 8.0, 4.0);
+  const std::uint32_t held[2] = {nearest(sc, Vec3(2.0, 0.0, 0.0)),
+                                 nearest(sc, Vec3(6.0, 0.0, 0.0))};
+  for (const std::uint32_t h : held) sc.model.flags[h] = kFixed;
+  sc.state.position[held[0]].x() -= 5e-4;
+  sc.state.position[held[1]].x() += 5e-4;
+  IceSolver s(p, std::move(sc));
+  s.setSleeping(quickSleep());
+  std::vector<BondBreak> br;
+  run(s, stepsFor(s, 0.3), br);
+  ASSERT_TRUE(br.empty());
+  ASSERT_EQ(s.awakeCount(), 2u);  // all but the held ones, despite the loads below
+  const double mg = s.particles().mass[held[1]] * p.gravity;
+  double max_load = 0.0;
+  for (std::uint32_t b = 0; b < s.bondModel().size(); ++b) {
+    const auto [i, j] = s.bondModel().pairs[b];
+    if (i == held[1] || j == held[1]) max_load = std::max(max_load, s.lastBondForces()[b].norm());
+  }
+  EXPECT_GT(max_load, 3.0 * mg);  // the per-pair test (load > m g) would wake them
+  const auto wakes = s.sleepState().wakes;
+  run(s, 2000, br);
+  EXPECT_EQ(s.awakeCount(), 2u);
+  EXPECT_EQ(s.sleepState().wakes, wakes);  // no sleep/wake flicker either
+}
+
+namespace {
+
+/// A sleeping sheet with one held (kFixed) interior sphere h and its bonded neighbour j on
+/// the +x side; h is then moved along the bond axis so that the normal load on j changes by
+/// `fraction` × F_w(j) (ΔF = k̄_n A δ). Returns whether j is awake two steps later (the step
+/// the bond kernel sees the move, then the frontier check), and the number of load wakes.
+std::pair<bool, std::uint64_t> loadChangeWakes(double fraction) {
+  IceParams p;
+  Scene sc = smallSheet(p, 8.0, 4.0);
+  const std::uint32_t h = nearest(sc, Vec3(4.0, 0.0, 0.0));
+  sc.model.flags[h] = kFixed;
+  IceSolver s(p, std::move(sc));
+  s.setSleeping(quickSleep());
+  std::vector<BondBreak> br;
+  run(s, stepsFor(s, 0.02) + 2 * s.sleepParams().check_interval, br);
+  EXPECT_EQ(s.awakeCount(), 1u);
+  std::uint32_t bond = 0, j = 0;
+  double best = -2.0;
+  for (std::uint32_t b = 0; b < s.bondModel().size(); ++b) {
+    const auto [a, c] = s.bondModel().pairs[b];
+    if (a != h && c != h) continue;
+    const std::uint32_t o = a == h ? c : a;
+    const Vec3 d = (s.state().position[o] - s.state().position[h]).normalized();
+    if (d.x() > best) best = d.x(), j = o, bond = b;
+  }
+  const Vec3 n = (s.state().position[j] - s.state().position[h]).normalized();
+  const double delta = fraction * wakeLoad(s, j) / s.bondModel().normal_stiffness[bond];
+  s.state().position[h] -= delta * n;  // stretches the bond h-j by delta
+  const double dt = s.stableTimeStep().dt;
+  s.step(dt, 0.0, br);
+  s.step(dt, dt, br);
+  return {s.sleepState().awake[j] != 0,
+          s.sleepState().wakes_by[static_cast<int>(WakeReason::Load)]};
+}
+
+}  // namespace
+
+TEST(Sleep, ALoadChangeAboveTheWakeLoadWakesASleeper) {
+  const auto [awake, load_wakes] = loadChangeWakes(1.2);
+  EXPECT_TRUE(awake);
+  EXPECT_GE(load_wakes, 1u);
+}
+
+TEST(Sleep, ALoadChangeBelowTheWakeLoadDoesNotWakeASleeper) {
+  const auto [awake, load_wakes] = loadChangeWakes(0.8);
+  EXPECT_FALSE(awake);
+  EXPECT_EQ(load_wakes, 0u);
 }
 
 TEST(Sleep, WakeRegionWakesExactlyTheParticlesInsideIt) {

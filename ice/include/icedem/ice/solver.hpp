@@ -68,12 +68,20 @@
 //   quiet time T_q, and whose centre is outside the wake region. Never: kFixed particles.
 //   Wake (every step, in beginStep, over the frontier pairs with exactly one sleeping end):
 //   an awake bonded or Verlet-list neighbour moving faster than 2 v_s (or spinning faster
-//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), a bond or contact
-//   force on it (the last step's, from its awake neighbour) above its own weight m g -- it
-//   would accelerate at more than g: the quasi-static loading the speed test misses -- or a
-//   new contact (the pair touches now and did not at the last contact update). (A test on
-//   the net force instead, so that a static preload does not wake, was built, measured and
-//   taken back: docs/performance.md.) Every K steps: a sleeping centre
+//   than 2 ω_s; the factor 2 is hysteresis against sleep/wake flicker), a change of its
+//   load since it fell asleep above F_w (below), or a new contact (the pair touches now and
+//   did not at the last contact update; not between bonded spheres, whose touching is a
+//   load change). The load change is ΔF = P - P_0, P = Σ of the last step's bond and
+//   contact forces on it (pairs between two sleepers keep their frozen loads), P_0 the same
+//   sum at the step it fell asleep (SleepState::asleep_load): a static preload in
+//   equilibrium when it fell asleep (the ship's push carried through an edge-held sheet, kN
+//   per bond) does not wake it, an imbalance does. F_w = 2 v_s √(m K), K = Σ over its intact
+//   bonds of min(k̄_n A, k̄_s A) + Σ over its touching contacts of K_s: released, the sleeper
+//   would oscillate about its new equilibrium ΔF/K away with peak speed |ΔF|/√(K m) (its
+//   softest direction, no damping), so it wakes when that speed exceeds 2 v_s, the speed at
+//   which an awake neighbour wakes it; its frozen position is then wrong by at most
+//   2 v_s √(m/K), and each of its pair loads by at most about F_w (derivation and figures:
+//   docs/performance.md#the-load-change-wake-test). Every K steps: a sleeping centre
 //   inside the wake region = the hull's world AABB (setWakeRegion) grown by the wake
 //   distance. A woken particle restarts with v = ω = 0, its timer at 0.
 // Derived defaults (resolved by setSleeping; m̄, r̄ the mean particle mass and radius):
@@ -238,6 +246,9 @@ struct SleepState {
   std::uint64_t sleeps = 0;                            ///< particles put to sleep
   std::uint64_t wakes = 0;                             ///< particles woken
   std::array<std::uint64_t, kWakeReasons> wakes_by{};  ///< wakes per WakeReason
+  /// [N] N, P_0: Σ pair loads on the particle at the step it fell asleep (file header).
+  /// Empty in restoreSleepState: taken from the restored last loads.
+  std::vector<Vec3> asleep_load;
 };
 
 /// Axis-aligned box, world frame, m (the wake region before growing). Empty when lo > hi.
@@ -459,6 +470,11 @@ class IceSolver {
   /// asleep -> awake (v = ω = 0, timer 0); marks the lists dirty
   void wake(std::uint32_t i, WakeReason why);
   bool inWakeRegion(const Vec3& x) const;
+  /// P: Σ of the last step's bond and contact forces on particle a (N), frozen ones included.
+  Vec3 pairLoad(std::uint32_t a) const;
+  /// The load change since a fell asleep exceeds F_w = 2 v_s √(m_a K_a) (file header).
+  bool loadChanged(std::uint32_t a) const;
+  bool bonded(std::uint32_t a, std::uint32_t b) const;  ///< an intact bond joins a and b
   /// Flooding: a neighbour through an intact bond is flooded and has water over its top.
   bool floodedNeighbour(std::uint32_t i) const;
 
