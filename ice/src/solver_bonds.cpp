@@ -144,7 +144,10 @@ void IceSolver::computeBonds() {
   const std::uint32_t* list = sleeping ? active_bonds_.data() : nullptr;
   const std::int64_t items =
       sleeping ? static_cast<std::int64_t>(active_bonds_.size()) : std::int64_t(bond_hot_.size());
-  constexpr std::int64_t kBondChunk = 256;
+  // 128 bonds (16 packs of eight) per chunk: the demo's 1,734 bonds make 14 chunks, which the
+  // guided schedule shares evenly between two threads (256 left 4 against 3 of 7:
+  // docs/performance.md#the-split-per-phase-2026-12-24).
+  constexpr std::int64_t kBondChunk = 128;
   const detail::BondKernel kernel = detail::bondKernel();
   auto chunk = [&](std::int64_t c) {
     std::uint32_t ids[detail::kMaxBondLanes];
