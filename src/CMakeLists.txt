@@ -11,7 +11,7 @@ set(APP_SOURCES
     sim/simulation.cpp sim/checkpoint.cpp sim/steady.cpp sim/run_summary.cpp sim/ship_motion.cpp
     sim/ship_track.cpp sim/calibration_cache.cpp
     # io/: HDF5, the results writer and its XDMF, JSON helpers
-    io/h5.cpp io/results_writer.cpp io/json_io.cpp io/hull_json.cpp
+    io/h5.cpp io/results_writer.cpp io/json_io.cpp io/hull_json.cpp io/durable_file.cpp
     # analysis/: empirical resistance formulas, panel statistics
     analysis/empirical.cpp analysis/panel_stats.cpp
     # sweep/: sweep files, planning, the manifest, the process runner, Slurm

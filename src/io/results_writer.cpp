@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "io/durable_file.hpp"
 #include "version.hpp"
 
 namespace icedem::app {
@@ -56,6 +57,8 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const CaseConfig& config)
   if (ec)
     throw std::runtime_error(
         fmt::format("cannot create output folder {}: {}", dir_.string(), ec.message()));
+  // A new run replaces results.h5, so a copy an earlier run's checkpoint kept is stale.
+  fs::remove(checkpointCopyPath(dir_), ec);
   h5_ = h5::File::create(file_);
   h5_.setAttribute("case_toml", config.resolved_toml);
   h5_.setAttribute("icedem_version", icedem_version);
@@ -83,8 +86,14 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const CaseConfig& config)
 
 ResultsWriter::ResultsWriter(const fs::path& dir, const Cursor& cursor)
     : dir_(dir), file_(dir / "results.h5") {
-  if (!fs::exists(file_)) {
+  const fs::path copy = checkpointCopyPath(dir);
+  if (fs::exists(copy)) {
+    copyFileDurably(copy, file_);
+  } else if (!fs::exists(file_)) {
     throw std::runtime_error(fmt::format("cannot resume: {} does not exist", file_.string()));
+  } else {
+    spdlog::warn("{} is missing: resuming from {} as it was left, which a crash may have damaged",
+                 copy.string(), file_.string());
   }
   h5_ = h5::File::openReadWrite(file_);
   loads_ = h5_.openGroup("loads");
@@ -366,6 +375,15 @@ void ResultsWriter::flush() {
   writePanelRows();
   h5_.flush();
   writeHullXdmf();
+}
+
+fs::path ResultsWriter::checkpointCopyPath(const fs::path& dir) {
+  return dir / "checkpoint_results.h5";
+}
+
+void ResultsWriter::saveCheckpointCopy() {
+  flush();
+  copyFileDurably(file_, checkpointCopyPath(dir_));
 }
 
 void ResultsWriter::writeBondPairs(const std::vector<std::array<std::uint32_t, 2>>& pairs) {

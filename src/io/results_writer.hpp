@@ -32,8 +32,14 @@
 //          force / area and peak_force / area per panel row (float32, deflated)
 // Every dataset carries a `unit` attribute. Row-based series (/loads, /fracture) are
 // extendible and chunked; rows are buffered in memory and written when the buffer fills or
-// on flush(). flush() also H5Fflush-es, so after a crash the file holds everything up to
-// the last flush.
+// on flush(). flush() also H5Fflush-es.
+//
+// Crash safety (README.md#flush-policy-and-crash-safety): HDF5 updates a file in place, so a
+// process killed between two flushes can leave results.h5 with chunks or metadata that
+// belong to neither flush (a rewritten compressed edge chunk, reused free space). At every
+// checkpoint the flushed file is therefore copied to checkpoint_results.h5
+// (saveCheckpointCopy); a resume starts from that copy, never from the results.h5 the crash
+// left.
 //
 // results.xmf (XDMF 3) is rewritten after every snapshot: a temporal collection "ice" of
 // polyvertex grids (velocity, radius, floe as point data) and, once bond pairs are written, a
@@ -70,11 +76,14 @@ class ResultsWriter {
     std::size_t snapshots = 0;
     std::size_t panel_rows = 0;
   };
-  /// Resume: reopens dir/results.h5 read-write and cuts it back to `cursor` (rows, snapshots
-  /// and bond flags written after the checkpoint are dropped, so the resumed run writes them
-  /// again). Throws std::runtime_error naming the file when it is unreadable or shorter than
-  /// the cursor.
+  /// Resume: replaces dir/results.h5 by dir/checkpoint_results.h5 when that exists (the file
+  /// as the checkpoint left it, or as a later checkpoint that was cut off left it), reopens it
+  /// read-write and cuts it back to `cursor` (rows, snapshots and bond flags written after the
+  /// checkpoint are dropped, so the resumed run writes them again). Throws std::runtime_error
+  /// naming the file when it is unreadable or shorter than the cursor.
   ResultsWriter(const std::filesystem::path& dir, const Cursor& cursor);
+  /// The copy a checkpoint keeps of results.h5: dir/checkpoint_results.h5.
+  static std::filesystem::path checkpointCopyPath(const std::filesystem::path& dir);
   /// Writes buffered rows and closes: the file is complete even when the run stopped early.
   ~ResultsWriter();
   ResultsWriter(const ResultsWriter&) = delete;
@@ -108,6 +117,9 @@ class ResultsWriter {
   void appendFracture(double time, std::uint32_t bond, int mode, const Eigen::Vector3d& position);
   /// Writes buffered rows and H5Fflush-es.
   void flush();
+  /// flush(), then copies results.h5 to checkpointCopyPath (copyFileDurably). Call it before
+  /// writing the checkpoint, so that a checkpoint never points past its copy.
+  void saveCheckpointCopy();
 
   const std::filesystem::path& file() const { return file_; }
   std::size_t snapshotCount() const { return snapshots_.size(); }

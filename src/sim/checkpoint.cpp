@@ -1,15 +1,13 @@
 #include "sim/checkpoint.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstring>
 #include <optional>
 #include <span>
 
 #include "errors.hpp"
+#include "io/durable_file.hpp"
 #include "io/h5.hpp"
 #include "version.hpp"
 
@@ -38,17 +36,6 @@ std::vector<Vector3d> vectors(const std::vector<double>& flat_xyz) {
   std::vector<Vector3d> out(flat_xyz.size() / 3);
   if (!out.empty()) std::memcpy(out.data()->data(), flat_xyz.data(), flat_xyz.size() * 8);
   return out;
-}
-
-/// fsync of a path (a file or a directory); throws naming it.
-void syncPath(const fs::path& p) {
-  const int fd = ::open(p.c_str(), O_RDONLY);
-  if (fd < 0 || ::fsync(fd) != 0) {
-    const std::string err = std::strerror(errno);
-    if (fd >= 0) ::close(fd);
-    throw std::runtime_error("cannot fsync " + p.string() + ": " + err);
-  }
-  ::close(fd);
 }
 
 /// Reads the datasets of one checkpoint, checking shapes; throws InputError naming the path.

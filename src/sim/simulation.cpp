@@ -333,6 +333,8 @@ struct Simulation::Impl {
     if (o.resume) {
       restore(*o.resume);
     } else {
+      std::error_code ec;  // an earlier run's checkpoint would resume against the new results
+      std::filesystem::remove(checkpointPath(dir), ec);
       writer = std::make_unique<ResultsWriter>(dir, c);
       writer->writeBondPairs(ice.bondModel().pairs);
       writer->writeCellAreas(ice.cellArea());
@@ -715,7 +717,7 @@ RunOutcome Simulation::run() {
   };
   const auto checkpoint = [&] {
     OutputTimer timer{s.output_seconds};
-    s.writer->flush();
+    s.writer->saveCheckpointCopy();  // first: a checkpoint never points past its copy
     app::writeCheckpoint(s.dir, s.capture(wallNow()));
   };
 
@@ -808,6 +810,7 @@ RunOutcome Simulation::run() {
   if (outcome.complete) {  // a finished run has nothing to resume; drop the stale state
     std::error_code ec;
     std::filesystem::remove(checkpointPath(s.dir), ec);
+    std::filesystem::remove(ResultsWriter::checkpointCopyPath(s.dir), ec);
   }
   outcome.summary = s.summary(outcome.complete, wall);
   writeJsonFile(s.dir / "summary.json", outcome.summary);

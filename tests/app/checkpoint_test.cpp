@@ -212,6 +212,33 @@ TEST(Checkpoint, ResumeGivesBitwiseTheUninterruptedRun) {
   expectSameResults(dir / "full", dir / "split");
 }
 
+TEST(Checkpoint, ResumeStartsFromTheCopyTheCheckpointKeptOfResults) {
+  // HDF5 rewrites a file in place, so a process killed between two flushes can leave
+  // results.h5 damaged (a rewritten compressed chunk, reused free space). The checkpoint keeps
+  // a copy; the resume must start from it and not from the results.h5 the crash left.
+  ScratchDir dir;
+  const CaseConfig c = loadCase(dir.write("tiny.toml", longerTinyCase()), {});
+  const auto full = runCase(c, dir / "full", 1);
+  ASSERT_TRUE(full.complete);
+  EXPECT_FALSE(fs::exists(dir / "full" / "checkpoint_results.h5"));
+  const long steps = full.summary["steps"].get<long>();
+  ASSERT_FALSE(runCase(c, dir / "split", 1, steps / 2 + 5).complete);
+  const fs::path results = dir / "split" / "results.h5";
+  ASSERT_TRUE(fs::exists(dir / "split" / "checkpoint_results.h5"));
+  EXPECT_FALSE(fs::exists(dir / "split" / "checkpoint_results.h5.tmp"));
+  {  // zeros over the second half of results.h5: its chunks and metadata there are gone
+    const auto size = fs::file_size(results);
+    std::fstream f(results, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 2));
+    const std::vector<char> zeros(size - size / 2, 0);
+    f.write(zeros.data(), static_cast<std::streamsize>(zeros.size()));
+  }
+  auto cp = std::make_shared<Checkpoint>(readCheckpoint(dir / "split"));
+  ASSERT_TRUE(runCase(c, dir / "split", 1, 0, cp).complete);
+  EXPECT_FALSE(fs::exists(dir / "split" / "checkpoint_results.h5")) << "kept after the end";
+  expectSameResults(dir / "full", dir / "split");
+}
+
 /// `text` with a free-floating ship (all six DOFs, heading control) under the net thrust of
 /// T_B = 20 kN and v_ow = 2 m/s (the tiny case's hull displaces 13.5 t), ending on travel or at
 /// `end` seconds.
@@ -528,19 +555,24 @@ void killNineTwiceThenResume(const std::string& case_text) {
     const int code = waitExit(pid);
     if (code != 128 + SIGKILL) break;  // it finished first: nothing left to resume
 
-    // results.h5 opens (here and with h5py) and holds every load row up to the checkpoint.
+    // The copy the checkpoint kept of results.h5 opens (here and with h5py) and holds every
+    // load row up to the checkpoint. (results.h5 itself may be damaged: HDF5 rewrites it in
+    // place between flushes; the resume starts from the copy.)
     const auto cp = readCheckpoint(out);
+    const fs::path copy = out / "checkpoint_results.h5";
     {
-      const h5::File f = h5::File::openReadOnly(out / "results.h5");
+      const h5::File f = h5::File::openReadOnly(copy);
       EXPECT_GE(f.openDataset("loads/time").rows(), cp.cursor.load_rows);
       EXPECT_GE(f.openGroup("snapshots").members().size(), cp.cursor.snapshots);
     }
     const std::string py =
         "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r'); "
         "assert f['loads/force'].shape[0] >= " +
-        std::to_string(cp.cursor.load_rows) + "\" " + (out / "results.h5").string();
-    EXPECT_EQ(std::system(py.c_str()), 0) << "h5py cannot open results.h5 after kill -9";
-    std::filesystem::remove(out / "checkpoint.h5.tmp");  // a half-written one may be left
+        std::to_string(cp.cursor.load_rows) + "\" " + copy.string();
+    EXPECT_EQ(std::system(py.c_str()), 0) << "h5py cannot open the checkpoint's copy";
+    // Half-written ones may be left.
+    std::filesystem::remove(out / "checkpoint.h5.tmp");
+    std::filesystem::remove(out / "checkpoint_results.h5.tmp");
     args = {"run", "--resume", out.string(), "--quiet"};
   }
   if (fs::exists(out / "checkpoint.h5")) {
