@@ -34,8 +34,8 @@
 // extendible and chunked; rows are buffered in memory and written when the buffer fills or
 // on flush(). flush() also H5Fflush-es.
 //
-// Crash safety (README.md#flush-policy-and-crash-safety): HDF5 updates a file in place, so a
-// process killed between two flushes can leave results.h5 with chunks or metadata that
+// Crash safety (README.md#output-dir, "Flush policy and crash safety"): HDF5 updates a file in
+// place, so a process killed between two flushes can leave results.h5 with chunks or metadata that
 // belong to neither flush (a rewritten compressed edge chunk, reused free space). At every
 // checkpoint the flushed file is therefore copied to checkpoint_results.h5
 // (saveCheckpointCopy); a resume starts from that copy, never from the results.h5 the crash
