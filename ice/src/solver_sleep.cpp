@@ -38,6 +38,8 @@ void IceSolver::setSleeping(const SleepParams& p) {
   sleep_.quiet_time.assign(n, 0.0);
   sleep_.moving.assign(n, 0);
   sleep_.asleep_load.assign(n, Vec3::Zero());
+  load_unchanged_pass_.assign(n, 0);
+  sleep_pass_ = 0;
   awake_count_ = n;
   lists_dirty_ = true;
   if (!p.enabled || n == 0) {
@@ -223,6 +225,17 @@ void IceSolver::updateSleep() {
   const double vw2 = 4.0 * sp.speed * sp.speed;  // wake above 2 v_s, 2 ω_s (hysteresis)
   const double ww2 = 4.0 * sp.angular_speed * sp.angular_speed;
   auto fast = [&](std::uint32_t a) { return v[a].squaredNorm() > vw2 || w[a].squaredNorm() > ww2; };
+  // The loads are last step's for the whole scan, so one test per sleeper and pass suffices.
+  if (++sleep_pass_ == 0) {
+    std::fill(load_unchanged_pass_.begin(), load_unchanged_pass_.end(), 0u);
+    sleep_pass_ = 1;
+  }
+  auto loadChangedOnce = [&](std::uint32_t a) {
+    if (load_unchanged_pass_[a] == sleep_pass_) return false;
+    if (loadChanged(a)) return true;
+    load_unchanged_pass_[a] = sleep_pass_;
+    return false;
+  };
 
   // 1. Every step: the frontier (pairs with exactly one awake end at the last list build;
   //    the awake set has not changed since). Waking is idempotent, a woken sphere has
@@ -235,7 +248,7 @@ void IceSolver::updateSleep() {
     const std::uint32_t sleeper = awake[i] ? j : i, other = awake[i] ? i : j;
     if (fast(other)) {
       wake(sleeper, WakeReason::NeighbourSpeed);
-    } else if (loadChanged(sleeper)) {  // (last step's loads)
+    } else if (loadChangedOnce(sleeper)) {
       wake(sleeper, WakeReason::Load);
     }
   }
@@ -248,7 +261,7 @@ void IceSolver::updateSleep() {
       wake(sleeper, WakeReason::NeighbourSpeed);
       continue;
     }
-    if (loadChanged(sleeper)) {
+    if (loadChangedOnce(sleeper)) {
       wake(sleeper, WakeReason::Load);
       continue;
     }

@@ -538,6 +538,10 @@ class IceSolver {
   std::vector<std::uint32_t> frontier_bonds_;     ///< intact bonds with exactly one awake end
   std::vector<std::uint32_t> active_contacts_;    ///< Verlet pairs with >= 1 awake end
   std::vector<std::uint32_t> frontier_contacts_;  ///< Verlet pairs with exactly one awake end
+  /// updateSleep scratch: the pass (sleep_pass_) in which a sleeper's loads were last found
+  /// unchanged, so that a sleeper with several frontier pairs is tested once per step.
+  std::vector<std::uint32_t> load_unchanged_pass_;
+  std::uint32_t sleep_pass_ = 0;
 
   /// Begin to Boundary, each followed by hooks.observe (step, computeForces).
   void runForceStages(StepHooks& hooks);
