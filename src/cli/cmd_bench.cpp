@@ -21,6 +21,7 @@
 #include "cli/commands.hpp"
 #include "errors.hpp"
 #include "io/json_io.hpp"
+#include "io/results_writer.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/simulation.hpp"
 #include "version.hpp"
@@ -89,7 +90,13 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       // Resume into a scratch copy so that DIR's results stay untouched.
       const auto results = requireResultsBeside(args->from_dir, "bench --from " + args->from_dir);
       std::filesystem::create_directories(dir);
-      std::filesystem::copy_file(results, dir / "results.h5");
+      // The checkpoint's own copy of results.h5 when it has one (the resume starts from it).
+      const auto kept = ResultsWriter::checkpointCopyPath(args->from_dir);
+      if (std::filesystem::exists(kept)) {
+        std::filesystem::copy_file(kept, ResultsWriter::checkpointCopyPath(dir));
+      } else {
+        std::filesystem::copy_file(results, dir / "results.h5");
+      }
       options.resume = std::move(checkpoint);
       file = checkpointPath(args->from_dir);
     } else {

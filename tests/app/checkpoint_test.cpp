@@ -623,6 +623,7 @@ TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
   const CaseConfig c = loadCase(dir.write("tiny.toml", tinyCase()), {});
   runCase(c, dir / "run", 1, 4000);  // stopped: checkpoint at step 4000, hull in the ice
   const auto before = fs::last_write_time(dir / "run" / "results.h5");
+  const auto kept_before = fs::last_write_time(dir / "run" / "checkpoint_results.h5");
   const auto log = dir / "bench.json";
   ASSERT_EQ(waitExit(spawn({"bench", "--from", (dir / "run").string(), "--steps", "50", "--warmup",
                             "0", "--json"},
@@ -636,6 +637,11 @@ TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
   EXPECT_GT(j["particle_steps_per_second"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(dir / "run" / "checkpoint.h5"));
   EXPECT_EQ(fs::last_write_time(dir / "run" / "results.h5"), before) << "bench modified the run";
+  // It starts from the checkpoint's copy of results.h5, as a resume does (no warning that the
+  // copy is missing), and leaves that copy alone too.
+  EXPECT_EQ(slurp(dir / "bench.log").find("as it was left"), std::string::npos)
+      << slurp(dir / "bench.log");
+  EXPECT_EQ(fs::last_write_time(dir / "run" / "checkpoint_results.h5"), kept_before);
 
   // The sleeping keys may be set (an all-awake checkpoint resumes with sleeping on); other
   // keys are refused (exit 2).
