@@ -57,8 +57,6 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const CaseConfig& config)
   if (ec)
     throw std::runtime_error(
         fmt::format("cannot create output folder {}: {}", dir_.string(), ec.message()));
-  // A new run replaces results.h5, so a copy an earlier run's checkpoint kept is stale.
-  fs::remove(checkpointCopyPath(dir_), ec);
   h5_ = h5::File::create(file_);
   h5_.setAttribute("case_toml", config.resolved_toml);
   h5_.setAttribute("icedem_version", icedem_version);

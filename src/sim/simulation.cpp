@@ -36,6 +36,14 @@
 namespace icedem::app {
 namespace {
 
+/// Removes DIR's checkpoint.h5 and the copy of results.h5 it keeps: a finished run has nothing
+/// to resume, and a new run's results would not match an earlier run's checkpoint.
+void dropCheckpointState(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::remove(checkpointPath(dir), ec);
+  std::filesystem::remove(ResultsWriter::checkpointCopyPath(dir), ec);
+}
+
 /// {"sleeps", "wakes", "wakes_by": {"neighbour_speed", "load", "new_contact", "wake_region"}}.
 nlohmann::json sleepCountsJson(const ice::SleepState& s) {
   nlohmann::json by = nlohmann::json::object();
@@ -333,8 +341,7 @@ struct Simulation::Impl {
     if (o.resume) {
       restore(*o.resume);
     } else {
-      std::error_code ec;  // an earlier run's checkpoint would resume against the new results
-      std::filesystem::remove(checkpointPath(dir), ec);
+      dropCheckpointState(dir);
       writer = std::make_unique<ResultsWriter>(dir, c);
       writer->writeBondPairs(ice.bondModel().pairs);
       writer->writeCellAreas(ice.cellArea());
@@ -807,11 +814,7 @@ RunOutcome Simulation::run() {
   const double wall = s.wall_before + wallNow();
   RunOutcome outcome;
   outcome.complete = !stopped;
-  if (outcome.complete) {  // a finished run has nothing to resume; drop the stale state
-    std::error_code ec;
-    std::filesystem::remove(checkpointPath(s.dir), ec);
-    std::filesystem::remove(ResultsWriter::checkpointCopyPath(s.dir), ec);
-  }
+  if (outcome.complete) dropCheckpointState(s.dir);
   outcome.summary = s.summary(outcome.complete, wall);
   writeJsonFile(s.dir / "summary.json", outcome.summary);
   return outcome;
