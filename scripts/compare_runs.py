@@ -2,15 +2,19 @@
 """Side-by-side table of icedem runs (docs/validation.md, the model variants).
 
 Usage: /usr/bin/python3 scripts/compare_runs.py LABEL=RUN_DIR [LABEL=RUN_DIR ...] [--markdown]
+       [--plot OUT.png]
 
-Per run, from summary.json and results.h5: steady mean and max resistance (-F_x) and mean and
-max F_z; broken bonds; floe count and area-weighted mean floe area against l_c^2, where
+Per run, from summary.json and results.h5: steady mean and max resistance (-F_x), mean and
+max F_z, and the lateral load (mean, standard deviation and largest |F_y|); the largest
+single-step panel pressure and line load (summary.json "panels", if the run had panels);
+broken bonds; floe count and area-weighted mean floe area against l_c^2, where
 l_c = (E h^3 / (12 (1 - nu^2) rho_w g))^(1/4) with the sheet's achieved E (summary.json "ice",
 or "empirical" for runs of versions before it) and nu = 0.3; and the first-crack distance:
 how far ahead of the stem's waterline point the first broken bond lies, and the farthest
 break ahead of the stem within 0.1 s of it (how far the first crack ran). The stem is at
 x = -ship.start_gap + travel(t) (prescribed motion, loads/distance).
 """
+import argparse
 import json
 import sys
 from pathlib import Path
@@ -54,6 +58,11 @@ def run_row(label, run):
         "max R (kN)": st["max_resistance"] / 1e3,
         "mean F_z (kN)": st["mean_force"][2] / 1e3,
         "max F_z (kN)": st["max_force"][2] / 1e3,
+        "mean F_y (kN)": st["mean_force"][1] / 1e3,
+        "std F_y (kN)": st["std_force"][1] / 1e3,
+        "max abs F_y (kN)": abs(st["max_force"][1]) / 1e3,
+        "max panel p (MPa)": (s.get("panels") or {}).get("max_pressure", float("nan")) / 1e6,
+        "max line load (MN/m)": (s.get("panels") or {}).get("max_line_load", float("nan")) / 1e6,
         "broken bonds": s["fracture"]["broken_bonds"],
         "floes": fl["count"],
         "aw mean floe (m2)": fl.get("area_weighted_mean_area", float("nan")),
@@ -66,16 +75,55 @@ def run_row(label, run):
     }
 
 
+def plot_loads(runs, out):
+    """F_x, F_y and F_z against travel, one line per run, steady windows marked (PNG at out)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    names = ("resistance -F_x", "lateral F_y", "vertical F_z")
+    for label, run in runs:
+        run = Path(run)
+        st = json.loads((run / "summary.json").read_text())["steady"]
+        with h5py.File(run / "results.h5", "r") as f:
+            d = f["loads/distance"][:]
+            F = f["loads/force"][:]
+        for k, ax in enumerate(axes):
+            ax.plot(d, (-F[:, 0] if k == 0 else F[:, k]) / 1e3, lw=0.8, label=label)
+        for ax in axes:
+            ax.axvspan(st["start_distance"], st["end_distance"], color="0.5", alpha=0.04)
+    for ax, name in zip(axes, names):
+        ax.set_ylabel(f"{name} (kN)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=2)
+    axes[-1].set_xlabel("ship travel (m); shaded: steady windows")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 def main(argv):
-    md = "--markdown" in argv
-    rows = [run_row(*a.split("=", 1)) for a in argv if "=" in a]
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
+    ap.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR")
+    ap.add_argument("--markdown", action="store_true", help="print a markdown table")
+    ap.add_argument("--plot", metavar="OUT.png", help="also plot F_x, F_y, F_z against travel")
+    args = ap.parse_args(argv)
+    runs = []
+    for a in args.runs:
+        if "=" not in a:
+            ap.error(f"run '{a}': expected LABEL=RUN_DIR")
+        runs.append(tuple(a.split("=", 1)))
+    rows = [run_row(*r) for r in runs]
     keys = list(rows[0].keys())
-    if md:
+    if args.markdown:
         print("| " + " | ".join(keys) + " |")
         print("|" + "---|" * len(keys))
     for row in rows:
         vals = [row[k] if isinstance(row[k], str) else (f"{row[k]:.3g}" if isinstance(row[k], float) else str(row[k])) for k in keys]
-        print(("| " + " | ".join(vals) + " |") if md else "  ".join(f"{k}={v}" for k, v in zip(keys, vals)))
+        print(("| " + " | ".join(vals) + " |") if args.markdown else "  ".join(f"{k}={v}" for k, v in zip(keys, vals)))
+    if args.plot:
+        plot_loads(runs, args.plot)
 
 
 if __name__ == "__main__":

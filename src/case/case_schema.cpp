@@ -456,7 +456,10 @@ std::vector<Entry> buildSchema() {
              "",
              "",
              "array of \"entry\" | \"far\" | \"port\" | \"starboard\"",
-             "held edges of the sheet (entry x = 0, far x = L, port y = +B/2, starboard y = -B/2)"};
+             "held edges of the sheet (entry x = 0, far x = L, port y = +B/2, starboard y = -B/2): "
+             "rigid walls, so a floe jammed between the hull and a held sheet can load the hull "
+             "sideways far above the resistance "
+             "(docs/validation.md#held-side-edges-and-the-lateral-load)"};
     e.default_value = std::vector<std::string>{"port", "starboard", "far"};
     e.get = [](const C& c) {
       std::vector<std::string> names;

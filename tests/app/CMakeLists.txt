@@ -27,3 +27,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py AND EXISTS ${PROJECT_SOURCE_D
                                  ${PROJECT_SOURCE_DIR}/scripts/plot_run.py)
   set_tests_properties(plot_run PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs_test.py AND EXISTS ${PROJECT_SOURCE_DIR}/scripts/compare_runs.py)
+  add_test(NAME compare_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs_test.py
+                                     ${PROJECT_SOURCE_DIR}/scripts/compare_runs.py)
+  set_tests_properties(compare_runs PROPERTIES LABELS unit TIMEOUT 120)
+endif()
