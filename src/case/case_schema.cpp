@@ -451,15 +451,15 @@ std::vector<Entry> buildSchema() {
   // ---- [boundary] ----
   {
     Entry e;
-    e.key = {"boundary.edges",
-             KeyType::EdgeList,
-             "",
-             "",
-             "array of \"entry\" | \"far\" | \"port\" | \"starboard\"",
-             "held edges of the sheet (entry x = 0, far x = L, port y = +B/2, starboard y = -B/2): "
-             "rigid walls, so a floe jammed between the hull and a held sheet can load the hull "
-             "sideways far above the resistance "
-             "(docs/validation.md#held-side-edges-and-the-lateral-load)"};
+    e.key = {
+        "boundary.edges",
+        KeyType::EdgeList,
+        "",
+        "",
+        "array of \"entry\" | \"far\" | \"port\" | \"starboard\"",
+        "held edges of the sheet (entry x = 0, far x = L, port y = +B/2, starboard y = -B/2), "
+        "rigid walls (docs/model.md#boundaries); free side edges on a narrow field let the "
+        "sheet be pushed aside (docs/validation.md#side-edges-field-width-and-the-lateral-load)"};
     e.default_value = std::vector<std::string>{"port", "starboard", "far"};
     e.get = [](const C& c) {
       std::vector<std::string> names;
