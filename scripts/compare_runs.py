@@ -12,7 +12,9 @@ l_c = (E h^3 / (12 (1 - nu^2) rho_w g))^(1/4) with the sheet's achieved E (summa
 or "empirical" for runs of versions before it) and nu = 0.3; and the first-crack distance:
 how far ahead of the stem's waterline point the first broken bond lies, and the farthest
 break ahead of the stem within 0.1 s of it (how far the first crack ran). The stem is at
-x = -ship.start_gap + travel(t) (prescribed motion, loads/distance).
+x = -ship.start_gap + travel(t) (prescribed motion, loads/distance). Last the run's cost: the
+mean awake fraction over its steps (1 when solver.sleeping was off or the summary predates it),
+its step count and its wall time.
 """
 import argparse
 import json
@@ -71,6 +73,8 @@ def run_row(label, run):
         "first break (m)": first_break,
         "first crack run (m)": first_run,
         "first crack run / l_c": first_run / lc,
+        "awake fraction": (s.get("sleeping") or {}).get("mean_awake_fraction", 1.0),
+        "steps": s.get("steps", float("nan")),
         "wall (s)": s["wall_seconds"],
     }
 

@@ -3,8 +3,8 @@
 
 Each run has a summary.json and a results.h5 written by hand with known steady-window figures,
 so the table's columns can be checked against them: the lateral load (mean, std, largest |F_y|
-as its absolute value), the panel maxima (NaN for a run without panels), the first crack and
-l_c. Then checks that the markdown table has one cell per header in every row (no header may
+as its absolute value), the panel maxima (NaN for a run without panels), the first crack,
+l_c, the awake fraction (1 for a run without sleeping) and the step count. Then checks that the markdown table has one cell per header in every row (no header may
 contain a bare '|'), that --plot writes a PNG, and that an argument without LABEL= is an error
 that names it. Exit code 0 on success. Usage: compare_runs_test.py PATH/TO/scripts/compare_runs.py
 """
@@ -28,7 +28,7 @@ start_gap = 0.5
 """
 
 
-def make_run(path, fy_max, panels):
+def make_run(path, fy_max, panels, awake=None):
     os.makedirs(path)
     t = np.linspace(0.0, 2.0, 41)
     dist = 1.0 * t
@@ -50,8 +50,11 @@ def make_run(path, fy_max, panels):
         "fracture": {"broken_bonds": 7},
         "floes": {"count": 2, "area_weighted_mean_area": 12.0},
         "ice": {"achieved_young_modulus": 3.0e9},
+        "steps": 1234,
         "wall_seconds": 1.5,
     }
+    if awake is not None:
+        s["sleeping"] = {"enabled": True, "mean_awake_fraction": awake}
     if panels:
         s["panels"] = {"max_pressure": 2.5e6, "max_line_load": 4.0e5}
     with open(os.path.join(path, "summary.json"), "w") as f:
@@ -68,7 +71,7 @@ def main(script):
     with tempfile.TemporaryDirectory() as tmp:
         a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b")
         make_run(a, -80e3, panels=True)
-        make_run(b, 30e3, panels=False)
+        make_run(b, 30e3, panels=False, awake=0.625)
         png = os.path.join(tmp, "loads.png")
         out = subprocess.run(["/usr/bin/python3", script, f"held, 1={a}", f"free={b}", "--markdown",
                               "--plot", png], capture_output=True, text=True)
@@ -88,6 +91,9 @@ def main(script):
             check(ra["max panel p (MPa)"] == "2.5", f"max panel p {ra['max panel p (MPa)']}")
             check(ra["max line load (MN/m)"] == "0.4", f"line load {ra['max line load (MN/m)']}")
             check(rb["max panel p (MPa)"] == "nan", f"no panels: {rb['max panel p (MPa)']}")
+            check(ra["awake fraction"] == "1", f"no sleeping: awake {ra['awake fraction']}")
+            check(rb["awake fraction"] == "0.625", f"awake fraction {rb['awake fraction']}")
+            check(ra["steps"] == "1234", f"steps {ra['steps']}")
             check(ra["first break (m)"] == "0.25", f"first break {ra['first break (m)']}")
             check(ra["first crack run (m)"] == "1.95", f"first crack run {ra['first crack run (m)']}")
             lc = (3.0e9 * 0.6**3 / (12 * (1 - 0.09) * 1025.0 * 9.81)) ** 0.25
