@@ -7,7 +7,10 @@ Usage: /usr/bin/python3 scripts/compare_runs.py LABEL=RUN_DIR [LABEL=RUN_DIR ...
 Per run, from summary.json and results.h5: steady mean and max resistance (-F_x), mean and
 max F_z, and the lateral load (mean, standard deviation and largest |F_y|); the largest
 single-step panel pressure and line load (summary.json "panels", if the run had panels);
-broken bonds; floe count and area-weighted mean floe area against l_c^2, where
+the steady mean resistance split into its pressure part (each panel's force along its outward
+normal, /panels) and the rest, the shear (friction) part on the panels; Lindqvist's resistance
+and the share of it that is his crushing term R_c (1 + 1.4 v/sqrt(g h)), the ice failing against the
+stem; broken bonds; floe count and area-weighted mean floe area against l_c^2, where
 l_c = (E h^3 / (12 (1 - nu^2) rho_w g))^(1/4) with the sheet's achieved E (summary.json "ice",
 or "empirical" for runs of versions before it) and nu = 0.3; and the first-crack distance:
 how far ahead of the stem's waterline point the first broken bond lies, and the farthest
@@ -37,6 +40,15 @@ def run_row(label, run):
         cfg = tomllib.loads(ct.decode() if isinstance(ct, bytes) else ct)
         t_load = f["loads/time"][:]
         dist = f["loads/distance"][:]
+        R_pressure = float("nan")
+        if "panels/force" in f:
+            # -F_x of each panel's force along its outward normal n: Σ_p f_p n_x,p (f_p >= 0
+            # pressing), per panel row, averaged over the rows inside the steady window
+            d_rows = np.interp(f["panels/time"][:], t_load, dist)
+            rows = (d_rows >= s["steady"]["start_distance"]) & (d_rows <= s["steady"]["end_distance"])
+            if rows.any():
+                nx = f["panels/normal"][:, 0]
+                R_pressure = float(np.mean(f["panels/force"][rows, :].astype(np.float64) @ nx))
         t_br = f["fracture/time"][:]
         x_br = f["fracture/position"][:]
         h = cfg["ice"]["thickness"]
@@ -53,6 +65,13 @@ def run_row(label, run):
         first_break = float(ahead[0])
         first_run = float(np.max(ahead[t_br <= t_br[0] + 0.1]))
     fl = s["floes"]
+    emp = s.get("empirical") or {}
+    lq = emp.get("lindqvist") or float("nan")
+    # Lindqvist's crushing term with its speed factor, R_c (1 + 1.4 v / sqrt(g h))
+    # (docs/model.md#empirical-formulas)
+    r_c = (emp.get("lindqvist_terms") or {}).get("crushing")
+    v = cfg.get("ship", {}).get("speed", float("nan"))
+    lq_crush = r_c * (1 + 1.4 * v / np.sqrt(g * h)) if r_c is not None else float("nan")
     return {
         "label": label,
         "E (GPa)": E / 1e9,
@@ -65,6 +84,10 @@ def run_row(label, run):
         "max abs F_y (kN)": abs(st["max_force"][1]) / 1e3,
         "max panel p (MPa)": (s.get("panels") or {}).get("max_pressure", float("nan")) / 1e6,
         "max line load (MN/m)": (s.get("panels") or {}).get("max_line_load", float("nan")) / 1e6,
+        "R pressure (kN)": R_pressure / 1e3,
+        "R shear (kN)": (st["mean_resistance"] - R_pressure) / 1e3,
+        "Lindqvist (kN)": lq / 1e3,
+        "crushing share": lq_crush / lq,
         "broken bonds": s["fracture"]["broken_bonds"],
         "floes": fl["count"],
         "aw mean floe (m2)": fl.get("area_weighted_mean_area", float("nan")),

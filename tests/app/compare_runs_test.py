@@ -4,7 +4,8 @@
 Each run has a summary.json and a results.h5 written by hand with known steady-window figures,
 so the table's columns can be checked against them: the lateral load (mean, std, largest |F_y|
 as its absolute value), the panel maxima (NaN for a run without panels), the first crack,
-l_c, the awake fraction (1 for a run without sleeping) and the step count. Then checks that the markdown table has one cell per header in every row (no header may
+l_c, the pressure part of the resistance from /panels (its rows inside the steady window only)
+and the rest, Lindqvist's crushing share, the awake fraction (1 for a run without sleeping) and the step count. Then checks that the markdown table has one cell per header in every row (no header may
 contain a bare '|'), that --plot writes a PNG, and that an argument without LABEL= is an error
 that names it. Exit code 0 on success. Usage: compare_runs_test.py PATH/TO/scripts/compare_runs.py
 """
@@ -25,6 +26,7 @@ gravity = 9.81
 density = 1025.0
 [ship]
 start_gap = 0.5
+speed = 1.0
 """
 
 
@@ -40,6 +42,15 @@ def make_run(path, fy_max, panels, awake=None):
         f["loads/time"] = t
         f["loads/distance"] = dist
         f["loads/force"] = force
+        if panels:
+            # two panels, outward normals +x (the bow) and +y; rows at t = 0.25 ... 1.75 s, the
+            # steady window (0.5-1.5 m of travel = t 0.5-1.5 s) holds t = 0.75, 1.25: their
+            # mean pressure resistance is (600 + 800) / 2 = 700 N; the rows outside are 10 kN
+            tp = np.array([0.25, 0.75, 1.25, 1.75])
+            f["panels/time"] = tp
+            f["panels/normal"] = np.array([[1.0, 0, 0], [0, 1.0, 0]])
+            f["panels/force"] = np.array([[1e4, 5.0], [600.0, 50.0], [800.0, 70.0], [1e4, 0.0]],
+                                         dtype=np.float32)
         f["fracture/time"] = np.array([0.5, 0.55, 0.9])
         # stem at -0.5 + t: first break 0.25 m ahead (t = 0.5), the crack runs 1.95 m (t = 0.55)
         f["fracture/position"] = np.array([[0.25, 0, 0], [2.0, 0, 0], [9.0, 0, 0]])
@@ -50,6 +61,7 @@ def make_run(path, fy_max, panels, awake=None):
         "fracture": {"broken_bonds": 7},
         "floes": {"count": 2, "area_weighted_mean_area": 12.0},
         "ice": {"achieved_young_modulus": 3.0e9},
+        "empirical": {"lindqvist": 50e3, "lindqvist_terms": {"crushing": 20e3}},
         "steps": 1234,
         "wall_seconds": 1.5,
     }
@@ -91,6 +103,12 @@ def main(script):
             check(ra["max panel p (MPa)"] == "2.5", f"max panel p {ra['max panel p (MPa)']}")
             check(ra["max line load (MN/m)"] == "0.4", f"line load {ra['max line load (MN/m)']}")
             check(rb["max panel p (MPa)"] == "nan", f"no panels: {rb['max panel p (MPa)']}")
+            check(ra["R pressure (kN)"] == "0.7", f"R pressure {ra['R pressure (kN)']}")
+            check(ra["R shear (kN)"] == "0.3", f"R shear {ra['R shear (kN)']}")
+            check(rb["R pressure (kN)"] == "nan", f"no panels: R pressure {rb['R pressure (kN)']}")
+            share = 20e3 * (1 + 1.4 / math.sqrt(9.81 * 0.6)) / 50e3  # R_c (1 + 1.4 v/sqrt(g h)) / R
+            check(math.isclose(float(ra["crushing share"]), share, rel_tol=2e-3),
+                  f"crushing share {ra['crushing share']} against {share:.4g}")
             check(ra["awake fraction"] == "1", f"no sleeping: awake {ra['awake fraction']}")
             check(rb["awake fraction"] == "0.625", f"awake fraction {rb['awake fraction']}")
             check(ra["steps"] == "1234", f"steps {ra['steps']}")
