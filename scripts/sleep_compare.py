@@ -1,17 +1,19 @@
 #!/usr/bin/python3
 """Is sleeping ice harmless? (docs/model.md#sleeping-ice, docs/performance.md)
 
-Runs a case three times all awake, differing only in the size-jitter seed (ice.seed; the
-jitter itself is set by --jitter, since the demo case has none and the seed would then
-change nothing), and once more with solver.sleeping = true (seed 1; optionally more sleeping
-runs with other solver.wake_distance values), then compares the steady mean resistance and
+Runs a case three times all awake, differing only in ice.seed (the random packing's seed; for
+a hexagonal lattice the size jitter's, which --jitter sets, since the seed alone would then
+change nothing; --jitter 0 leaves the case's jitter), and once more with solver.sleeping = true
+for each of --sleep-seeds (default seed 1; optionally more sleeping runs with other
+solver.wake_distance values), then compares the steady mean resistance and
 the broken-bond count of each sleeping run with the spread of the awake runs: harmless when
 inside [min, max] of the awake runs widened to +-3 % (resistance) and +-5 % (broken bonds)
 of their mean, whichever is wider (the issue's criterion).
 
     /usr/bin/python3 scripts/sleep_compare.py [--icedem build/release/icedem]
         [--case assets/cases/demo.toml] [--out runs/sleep_compare] [--threads 1]
-        [--jitter 0.05] [--wake-distance 2 --wake-distance 6] [--collect-only]
+        [--jitter 0.05] [--sleep-seeds 1 2 3] [--wake-distance 2 --wake-distance 6]
+        [--collect-only]
 
 Runs already complete in --out (summary.json present) are not run again; --collect-only only
 tabulates. Prints a Markdown table (docs/performance.md has the figures of one such run).
@@ -71,17 +73,20 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--jitter", type=float, default=0.05)
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--sleep-seeds", type=int, nargs="+", default=[1],
+                    help="seeds that also get the sleeping runs (default: seed 1 only)")
     ap.add_argument("--wake-distance", type=float, action="append", default=[],
                     help="extra sleeping runs with this solver.wake_distance (m)")
     ap.add_argument("--collect-only", action="store_true")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    base = [f"ice.size_jitter={a.jitter}"]
+    base = [f"ice.size_jitter={a.jitter}"] if a.jitter > 0 else []
     runs = [(f"awake_s{s}", base + [f"ice.seed={s}"]) for s in a.seeds]
-    runs.append(("sleep_s1", base + ["ice.seed=1", "solver.sleeping=true"]))
-    for wd in a.wake_distance:
-        runs.append((f"sleep_s1_wd{wd:g}",
-                     base + ["ice.seed=1", "solver.sleeping=true", f"solver.wake_distance={wd}"]))
+    for seed in a.sleep_seeds:
+        runs.append((f"sleep_s{seed}", base + [f"ice.seed={seed}", "solver.sleeping=true"]))
+        for wd in a.wake_distance:
+            runs.append((f"sleep_s{seed}_wd{wd:g}", base + [f"ice.seed={seed}", "solver.sleeping=true",
+                                                          f"solver.wake_distance={wd}"]))
     results = {}
     for name, sets in runs:
         out = os.path.join(a.out, name)
