@@ -14,12 +14,14 @@ set(ICE_SOURCES
     src/solver_contacts.cpp
     src/solver_fracture.cpp
     src/solver_particles.cpp
-    src/solver_sleep.cpp)
+    src/solver_sleep.cpp
+    src/water_kernel.cpp)
 add_library(ice STATIC ${ICE_SOURCES})
 add_library(icedem::ice ALIAS ice)
 target_include_directories(ice PUBLIC include)
 target_link_libraries(ice PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL icedem_warnings)
-# bond_kernel.cpp: sqrt vectorises only without errno (same results, errno untouched);
-# no FMA contraction in any clone or with ICEDEM_NATIVE, so every build gives the same bits.
-# -Wno-psabi: its 32-byte lane vectors pass between inlined helpers of one file only.
-set_source_files_properties(src/bond_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
+# The SIMD kernels (bond_kernel.cpp, water_kernel.cpp, on src/simd_lanes.hpp): sqrt vectorises
+# only without errno (same results, errno untouched); no FMA contraction in any clone or with
+# ICEDEM_NATIVE, so every build gives the same bits. -Wno-psabi: their lane vectors pass
+# between inlined helpers of one file only.
+set_source_files_properties(src/bond_kernel.cpp src/water_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")

@@ -15,98 +15,15 @@
 #include <cstring>
 #include <limits>
 #include <utility>
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
 
 #include "icedem/ice/laws.hpp"
+#include "simd_lanes.hpp"
 
 namespace icedem::ice::detail {
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-// The AVX-512 instance (8 lanes, zmm registers) and the avx2 clone of the 4-lane one need
-// GCC's target attributes; clang (the fuzz build) refuses the wide arguments of the inline
-// helpers in such a function, so it builds the portable 4-lane kernel only.
-#define ICEDEM_BOND_AVX512 1
-#define ICEDEM_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl")))
-#endif
-
-/// W doubles, one per lane (GCC/Clang vector extension: the compiler emits SSE2 pairs in the
-/// portable build, AVX registers in the avx2 clone and one zmm register in the AVX-512
-/// instance; every operation is the IEEE operation of each lane, so any width gives the same
-/// bits).
-template <int W>
-struct Lanes {
-  typedef double D __attribute__((vector_size(W * sizeof(double))));
-  typedef std::int64_t I __attribute__((vector_size(W * sizeof(double))));
-  static_assert(sizeof(D) == W * sizeof(double));
-};
-using D4 = Lanes<4>::D;
-using D8 = Lanes<8>::D;
-
-// A 3-vector of lanes, with Eigen's association: a·b = (a_x b_x + a_y b_y) + a_z b_z and
-// Eigen's cross product (the association of an Eigen one-bond-at-a-time version of the law).
-template <class D>
-struct V3 {
-  D x, y, z;
-};
-template <class D>
-inline V3<D> operator+(V3<D> a, V3<D> b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class D>
-inline V3<D> operator-(V3<D> a, V3<D> b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-template <class D>
-inline V3<D> operator*(D s, V3<D> a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-template <class D>
-inline D dot(V3<D> a, V3<D> b) {
-  return (a.x * b.x + a.y * b.y) + a.z * b.z;
-}
-template <class D>
-inline V3<D> cross(V3<D> a, V3<D> b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-/// √ per lane (correctly rounded, as std::sqrt). On x86-64 two packed SSE2 square roots
-/// (baseline, so in every clone; VEX-encoded in the avx2 one): GCC does not vectorise the
-/// per-lane loop and emitted four scalar roots with their shuffles.
-inline D4 sqrt(D4 v) {
-#if defined(__SSE2__)
-  const __m128d lo = _mm_sqrt_pd(_mm_set_pd(v[1], v[0]));
-  const __m128d hi = _mm_sqrt_pd(_mm_set_pd(v[3], v[2]));
-  return D4{lo[0], lo[1], hi[0], hi[1]};
-#else
-  D4 r;
-  for (int l = 0; l < 4; ++l) r[l] = std::sqrt(v[l]);
-  return r;
-#endif
-}
-#if defined(ICEDEM_BOND_AVX512)
-/// √ per lane, one vsqrtpd zmm (the masked form: GCC 12's unmasked intrinsic warns of its own
-/// undefined pass-through operand).
-ICEDEM_AVX512 inline D8 sqrt(D8 v) {
-  return reinterpret_cast<D8>(_mm512_maskz_sqrt_pd(0xff, reinterpret_cast<__m512d>(v)));
-}
-#endif
-template <class D>
-inline D norm(V3<D> a) {
-  return sqrt(dot(a, a));
-}
-/// |v| per lane: the sign bit cleared, as std::abs.
-template <class D, class I>
-inline D abs(D v) {
-  return reinterpret_cast<D>(reinterpret_cast<I>(v) & std::numeric_limits<std::int64_t>::max());
-}
-/// v where keep, else u, per lane.
-template <class D, class I>
-inline V3<D> select(I keep, V3<D> v, V3<D> u) {
-  return {keep ? v.x : u.x, keep ? v.y : u.y, keep ? v.z : u.z};
-}
+using namespace lanes;
 
 /// Motion of j's glue point relative to i's, split along the bond normal n and across it:
 /// velocity v_c = v_j - v_i - (l_j ω_j + l_i ω_i) × n, spin ω_r = ω_j - ω_i.
@@ -126,19 +43,6 @@ inline Relative<D> relativeMotion(V3<D> vi, V3<D> vj, V3<D> wi, V3<D> wj, D li, 
   return {vn, vc - vn * n, wn, wr - wn * n};
 }
 
-/// Lane l of a 3-vector of lanes.
-template <class D>
-inline Vec3 get(const V3<D>& from, int l) {
-  return {from.x[l], from.y[l], from.z[l]};
-}
-
-/// The lane vector {f(0), ..., f(W-1)}, built from its scalars in registers, not lane by lane
-/// through memory (a wide load of narrow stores still in flight stalls on store forwarding).
-template <class D, class F, std::size_t... L>
-inline D lanesOf(F&& f, std::index_sequence<L...>) {
-  return D{f(static_cast<int>(L))...};
-}
-
 /// field[at[l]] of every lane as a 3-vector of W lanes.
 template <int W>
 inline V3<typename Lanes<W>::D> gather(const Vec3* field, const std::uint32_t* at) {
@@ -148,7 +52,7 @@ inline V3<typename Lanes<W>::D> gather(const Vec3* field, const std::uint32_t* a
           lanesOf<D>([&](int l) { return field[at[l]].y(); }, seq),
           lanesOf<D>([&](int l) { return field[at[l]].z(); }, seq)};
 }
-#if defined(ICEDEM_BOND_AVX512)
+#if defined(ICEDEM_SIMD_AVX512)
 /// Rows l and l + 4 of an 8-lane gather, [x y z 0 | x y z 0]: each Vec3 one masked 3-double
 /// load (nothing read past it), the second into elements 4..6 (its address taken 4 doubles
 /// early: the masked-off elements are never accessed).
@@ -188,50 +92,6 @@ inline bool isRun(const std::uint32_t* ids, int count) {
   return run;
 }
 
-/// field[b0 + l] of lanes l = 0..W-1 (consecutive bonds): lane by lane, or for 8 lanes three
-/// vector loads and the stride-3 deinterleave in six two-source permutes.
-template <int W>
-inline V3<typename Lanes<W>::D> loadRun(const Vec3* field) {
-  using D = typename Lanes<W>::D;
-  const auto seq = std::make_index_sequence<W>();
-  return {lanesOf<D>([&](int l) { return field[l].x(); }, seq),
-          lanesOf<D>([&](int l) { return field[l].y(); }, seq),
-          lanesOf<D>([&](int l) { return field[l].z(); }, seq)};
-}
-/// field[b0 + l] = v lane by lane, or for 8 lanes the interleave and three vector stores.
-template <int W>
-inline void storeRun(Vec3* field, const V3<typename Lanes<W>::D>& v) {
-  for (int l = 0; l < W; ++l) field[l] = get(v, l);
-}
-#if defined(ICEDEM_BOND_AVX512)
-template <>
-ICEDEM_AVX512 inline V3<D8> loadRun<8>(const Vec3* field) {
-  // in0 = x0 y0 z0 x1 y1 z1 x2 y2, in1 = z2 x3 y3 z3 x4 y4 z4 x5, in2 = y5 z5 x6 y6 z6 x7 y7 z7
-  D8 in0, in1, in2;
-  std::memcpy(&in0, field[0].data(), sizeof(D8));
-  std::memcpy(&in1, field[0].data() + 8, sizeof(D8));
-  std::memcpy(&in2, field[0].data() + 16, sizeof(D8));
-  const D8 x = __builtin_shufflevector(in0, in1, 0, 3, 6, 9, 12, 15, 0, 0);
-  const D8 y = __builtin_shufflevector(in0, in1, 1, 4, 7, 10, 13, 0, 0, 0);
-  const D8 z = __builtin_shufflevector(in0, in1, 2, 5, 8, 11, 14, 0, 0, 0);
-  return {__builtin_shufflevector(x, in2, 0, 1, 2, 3, 4, 5, 10, 13),
-          __builtin_shufflevector(y, in2, 0, 1, 2, 3, 4, 8, 11, 14),
-          __builtin_shufflevector(z, in2, 0, 1, 2, 3, 4, 9, 12, 15)};
-}
-template <>
-ICEDEM_AVX512 inline void storeRun<8>(Vec3* field, const V3<D8>& v) {
-  const D8 xy0 = __builtin_shufflevector(v.x, v.y, 0, 8, 0, 1, 9, 0, 2, 10);
-  const D8 xy1 = __builtin_shufflevector(v.x, v.y, 0, 3, 11, 0, 4, 12, 0, 5);
-  const D8 xy2 = __builtin_shufflevector(v.x, v.y, 13, 0, 6, 14, 0, 7, 15, 0);
-  const D8 out0 = __builtin_shufflevector(xy0, v.z, 0, 1, 8, 3, 4, 9, 6, 7);
-  const D8 out1 = __builtin_shufflevector(xy1, v.z, 10, 1, 2, 11, 4, 5, 12, 7);
-  const D8 out2 = __builtin_shufflevector(xy2, v.z, 0, 13, 2, 3, 14, 5, 6, 15);
-  std::memcpy(field[0].data(), &out0, sizeof(D8));
-  std::memcpy(field[0].data() + 8, &out1, sizeof(D8));
-  std::memcpy(field[0].data() + 16, &out2, sizeof(D8));
-}
-#endif
-
 /// A pack's bond constants (BondHot), one lane per bond.
 template <class D>
 struct HotLanes {
@@ -251,7 +111,7 @@ template <int W>
           field(&BondHot::radius_j),         field(&BondHot::inv_radius),
           field(&BondHot::inv_area)};
 }
-#if defined(ICEDEM_BOND_AVX512)
+#if defined(ICEDEM_SIMD_AVX512)
 // The 8-lane version reads the eight doubles from rest_length to inv_area of each record as
 // one row and transposes the 8 × 8 block.
 static_assert(offsetof(BondHot, normal_damping) == offsetof(BondHot, rest_length) + 8 &&
@@ -414,7 +274,7 @@ template <int W>
   }
 }
 
-#if defined(ICEDEM_BOND_AVX512) && !defined(__AVX2__)
+#if defined(ICEDEM_SIMD_AVX512) && !defined(__AVX2__)
 // The portable build's SIMD is SSE2 (a lane vector is two registers); on CPUs with AVX2 the
 // avx2 clone runs (bonds 1.5x faster than SSE2 on the Snow Dragon bench, docs/performance.md).
 // Neither uses FMA (-ffp-contract=off), so both give the same bits.
@@ -424,7 +284,7 @@ void updatePack4(const BondArrays& a, const std::uint32_t* ids, int count) {
   updatePack<4>(a, ids, count);
 }
 
-#if defined(ICEDEM_BOND_AVX512)
+#if defined(ICEDEM_SIMD_AVX512)
 // flatten: the 8-lane helpers that need AVX-512 (sqrt, gather) are called from the generic
 // template; inlining everything here gives them this function's target.
 ICEDEM_AVX512 __attribute__((flatten)) void updatePack8(const BondArrays& a,
@@ -434,16 +294,14 @@ ICEDEM_AVX512 __attribute__((flatten)) void updatePack8(const BondArrays& a,
 #endif
 
 constexpr BondKernel kKernel4{&updatePack4, 4};
-#if defined(ICEDEM_BOND_AVX512)
+#if defined(ICEDEM_SIMD_AVX512)
 constexpr BondKernel kKernel8{&updatePack8, 8};
 #endif
 
 /// The widest kernel this CPU runs.
 const BondKernel* detected() {
-#if defined(ICEDEM_BOND_AVX512)
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-      __builtin_cpu_supports("avx512vl"))
-    return &kKernel8;
+#if defined(ICEDEM_SIMD_AVX512)
+  if (cpuRunsAvx512()) return &kKernel8;
 #endif
   return &kKernel4;
 }

@@ -10,6 +10,7 @@
 #include "icedem/ice/parallel.hpp"
 #include "icedem/ice/solver.hpp"
 #include "solver_detail.hpp"
+#include "water_kernel.hpp"
 
 namespace icedem::ice {
 
@@ -70,67 +71,63 @@ bool IceSolver::floodedNeighbour(std::uint32_t i) const {
 // √(g Δz), progress += c Δt_{n-1} / √A_c (Δt_{n-1} = lastStep()), and it floods (permanently) once
 // progress reaches 1. The pass reads the flags as they were at the start of the phase and a second
 // pass sets them, so the result does not depend on the thread count or the particle order.
+// The per-particle law is water_kernel.hpp's: in packs when every particle is awake, one at a
+// time over the awake list, the same bits either way.
 void IceSolver::computeWater() {
   PhaseTimer t{times_.water};
   const double g = params_.gravity;
   const WaterParams& wp = params_.water;
-  const bool water = wp.enabled;
-  const Vec3 current = wp.current;
-  const double rho_g = wp.density * g;
-  const double k_lin = 0.5 * wp.drag_coefficient * wp.density;
-  const double k_rot = 0.5 * wp.rotational_drag_coefficient * wp.density;
+  const WaterArrays arrays{state_.position.data(),
+                           damp_velocity_.data(),
+                           damp_angular_velocity_.data(),
+                           model_.radius.data(),
+                           model_.mass.data(),
+                           cell_area_.data(),
+                           sealed_base_.data(),
+                           flood_.flooded.data(),
+                           state_.force.data(),
+                           state_.torque.data(),
+                           g,
+                           wp.surface_z,
+                           wp.density * g,
+                           0.5 * wp.drag_coefficient * wp.density,
+                           0.5 * wp.rotational_drag_coefficient * wp.density,
+                           wp.current,
+                           wp.enabled,
+                           wp.sealed_foundation == SealedFoundation::Winkler};
   const Vec3* x = state_.position.data();
-  const Vec3* v = damp_velocity_.data();
-  const Vec3* w = damp_angular_velocity_.data();
   const double* rad = model_.radius.data();
-  const double* mass = model_.mass.data();
-  const double* cell = cell_area_.data();
   const double* inv_size = inv_cell_size_.data();
-  const double* base = sealed_base_.data();
-  const bool winkler = wp.sealed_foundation == SealedFoundation::Winkler;
-  const std::uint8_t* flooded = flood_.flooded.data();
   double* progress = flood_.progress.data();
   const double front = wp.flooding_speed_factor * dt_prev_;  // C Δt: c Δt = C Δt √(g Δz)
-  Vec3* F = state_.force.data();
-  Vec3* T = state_.torque.data();
   const auto n = static_cast<std::int64_t>(model_.size());
   std::atomic<bool> any_front{false};  // some front reached 1 (rare; relaxed stores)
-  auto body = [&](std::int64_t i) ICEDEM_LOOP_BODY {
-    F[i].z() -= mass[i] * g;
-    if (!water) return;
-    const double r = rad[i];
-    const double s = law::immersedDepth(x[i].z(), r, wp.surface_z);
-    if (s <= 0.0) return;
-    const double vol = law::capVolume(s, r);
-    double displaced = vol;
-    if (!flooded[i]) {
-      const double dz = wp.surface_z - (x[i].z() + r);  // still water over the top, m
-      const bool prism = winkler && !std::isnan(base[i]);
-      if (prism) displaced = std::max(0.0, base[i] - cell[i] * x[i].z());  // the cell's prism
-      if (dz > 0.0) {
-        if (!prism) displaced += cell[i] * dz;  // the column above the top
-        if (floodedNeighbour(static_cast<std::uint32_t>(i))) {
-          progress[i] += front * std::sqrt(g * dz) * inv_size[i];
-          if (progress[i] >= 1.0) any_front.store(true, std::memory_order_relaxed);
-        }
-      }
-    }
-    F[i].z() += rho_g * displaced;
-    const Vec3 u = v[i] - current;
-    const double u2 = u.squaredNorm();
-    if (u2 > 0.0) {
-      const double uh2 = u.x() * u.x() + u.y() * u.y();
-      const double ap = (law::sideArea(s, r) * uh2 + law::bottomArea(s, r) * u.z() * u.z()) / u2;
-      F[i] -= (k_lin * ap * std::sqrt(u2)) * u;
-    }
-    const double w2 = w[i].squaredNorm();
-    if (w2 > 0.0) {
-      const double r2 = r * r;
-      const double frac = vol / (4.0 / 3.0 * law::kPi * r2 * r);
-      T[i] -= (k_rot * r2 * r2 * r * frac * std::sqrt(w2)) * w[i];
-    }
+  // The flooding front of a sealed particle with water over its top (waterOne returned true).
+  const auto advanceFront = [&](std::int64_t i) {
+    if (!floodedNeighbour(static_cast<std::uint32_t>(i))) return;
+    const double dz = wp.surface_z - (x[i].z() + rad[i]);
+    progress[i] += front * std::sqrt(g * dz) * inv_size[i];
+    if (progress[i] >= 1.0) any_front.store(true, std::memory_order_relaxed);
   };
-  parallelForSome(awakeSubset(), n, par(Phase::Water), body);
+  if (const auto* awake = awakeSubset()) {
+    parallelForList(*awake, par(Phase::Water), [&](std::int64_t i) ICEDEM_LOOP_BODY {
+      if (waterOne(arrays, i)) advanceFront(i);
+    });
+  } else {
+    // Chunks of kChunk particles: whole packs (waterPacks), the last chunk's remainder one by one.
+    constexpr std::int64_t kChunk = 16 * kWaterLanes;
+    parallelFor((n + kChunk - 1) / kChunk, par(Phase::Water).perChunk(kChunk),
+                [&](std::int64_t c) ICEDEM_LOOP_BODY {
+                  const std::int64_t begin = c * kChunk;
+                  const std::int64_t end = std::min(n, begin + kChunk);
+                  const std::int64_t packed = begin + (end - begin) / kWaterLanes * kWaterLanes;
+                  std::uint32_t fronts[kChunk];
+                  const int count = waterPacks(arrays, begin, packed, fronts);
+                  for (int k = 0; k < count; ++k) advanceFront(fronts[k]);
+                  for (std::int64_t i = packed; i < end; ++i)
+                    if (waterOne(arrays, i)) advanceFront(i);
+                });
+  }
   if (!any_front.load(std::memory_order_relaxed)) return;
   std::uint8_t* set = flood_.flooded.data();
   parallelFor(n, par(Phase::Water), [&](std::int64_t i) {
