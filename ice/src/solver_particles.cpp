@@ -115,7 +115,7 @@ void IceSolver::computeWater() {
     });
   } else {
     // Chunks of kChunk particles: whole packs (waterPacks), the last chunk's remainder one by one.
-    constexpr std::int64_t kChunk = 16 * kWaterLanes;
+    constexpr std::int64_t kChunk = 4 * kWaterLanes;  // the demo's 612 particles: 20 chunks
     parallelFor((n + kChunk - 1) / kChunk, par(Phase::Water).perChunk(kChunk),
                 [&](std::int64_t c) ICEDEM_LOOP_BODY {
                   const std::int64_t begin = c * kChunk;
