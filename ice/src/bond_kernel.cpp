@@ -43,45 +43,6 @@ inline Relative<D> relativeMotion(V3<D> vi, V3<D> vj, V3<D> wi, V3<D> wj, D li, 
   return {vn, vc - vn * n, wn, wr - wn * n};
 }
 
-/// field[at[l]] of every lane as a 3-vector of W lanes.
-template <int W>
-inline V3<typename Lanes<W>::D> gather(const Vec3* field, const std::uint32_t* at) {
-  using D = typename Lanes<W>::D;
-  const auto seq = std::make_index_sequence<W>();
-  return {lanesOf<D>([&](int l) { return field[at[l]].x(); }, seq),
-          lanesOf<D>([&](int l) { return field[at[l]].y(); }, seq),
-          lanesOf<D>([&](int l) { return field[at[l]].z(); }, seq)};
-}
-#if defined(ICEDEM_SIMD_AVX512)
-/// Rows l and l + 4 of an 8-lane gather, [x y z 0 | x y z 0]: each Vec3 one masked 3-double
-/// load (nothing read past it), the second into elements 4..6 (its address taken 4 doubles
-/// early: the masked-off elements are never accessed).
-ICEDEM_AVX512 inline __m512d rowPair(const Vec3* field, const std::uint32_t* at, int l) {
-  const __m512d lo = _mm512_maskz_loadu_pd(0x07, field[at[l]].data());
-  const auto hi = reinterpret_cast<std::uintptr_t>(field[at[l + 4]].data()) - 4 * sizeof(double);
-  return _mm512_mask_loadu_pd(lo, 0x70, reinterpret_cast<const void*>(hi));
-}
-/// field[at[l]] of every lane, 8 lanes: eight masked loads, then the 8 × 3 transpose in four
-/// unpacks and three two-source permutes (__builtin_shufflevector: GCC 12's intrinsics for
-/// them warn of their own undefined pass-through operand).
-template <>
-ICEDEM_AVX512 inline V3<D8> gather<8>(const Vec3* field, const std::uint32_t* at) {
-  const D8 a0 = reinterpret_cast<D8>(rowPair(field, at, 0));
-  const D8 a1 = reinterpret_cast<D8>(rowPair(field, at, 1));
-  const D8 a2 = reinterpret_cast<D8>(rowPair(field, at, 2));
-  const D8 a3 = reinterpret_cast<D8>(rowPair(field, at, 3));
-  const D8 lo01 =
-      __builtin_shufflevector(a0, a1, 0, 8, 2, 10, 4, 12, 6, 14);  // x0 x1 z0 z1 x4 x5 z4 z5
-  const D8 hi01 =
-      __builtin_shufflevector(a0, a1, 1, 9, 3, 11, 5, 13, 7, 15);  // y0 y1 0 0 y4 y5 0 0
-  const D8 lo23 = __builtin_shufflevector(a2, a3, 0, 8, 2, 10, 4, 12, 6, 14);  // x2 x3 z2 z3 ...
-  const D8 hi23 = __builtin_shufflevector(a2, a3, 1, 9, 3, 11, 5, 13, 7, 15);
-  return {__builtin_shufflevector(lo01, lo23, 0, 1, 8, 9, 4, 5, 12, 13),
-          __builtin_shufflevector(hi01, hi23, 0, 1, 8, 9, 4, 5, 12, 13),
-          __builtin_shufflevector(lo01, lo23, 2, 3, 10, 11, 6, 7, 14, 15)};
-}
-#endif
-
 /// A full pack of consecutive bonds ids[l] = ids[0] + l: their per-bond arrays are read and
 /// written as whole vectors (the 8-lane kernel; the 4-lane one always goes lane by lane).
 template <int W>

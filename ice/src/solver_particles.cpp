@@ -71,8 +71,8 @@ bool IceSolver::floodedNeighbour(std::uint32_t i) const {
 // √(g Δz), progress += c Δt_{n-1} / √A_c (Δt_{n-1} = lastStep()), and it floods (permanently) once
 // progress reaches 1. The pass reads the flags as they were at the start of the phase and a second
 // pass sets them, so the result does not depend on the thread count or the particle order.
-// The per-particle law is water_kernel.hpp's: in packs when every particle is awake, one at a
-// time over the awake list, the same bits either way.
+// The per-particle law is water_kernel.hpp's, in packs of consecutive particles, or gathered
+// from the awake list with sleeping on; the same bits either way.
 void IceSolver::computeWater() {
   PhaseTimer t{times_.water};
   const double g = params_.gravity;
@@ -109,25 +109,27 @@ void IceSolver::computeWater() {
     progress[i] += front * std::sqrt(g * dz) * inv_size[i];
     if (progress[i] >= 1.0) any_front.store(true, std::memory_order_relaxed);
   };
-  if (const auto* awake = awakeSubset()) {
-    parallelForList(*awake, par(Phase::Water), [&](std::int64_t i) ICEDEM_LOOP_BODY {
-      if (waterOne(arrays, i)) advanceFront(i);
-    });
-  } else {
-    // Chunks of kChunk particles: whole packs (waterPacks), the last chunk's remainder one by one.
-    constexpr std::int64_t kChunk = 4 * kWaterLanes;  // the demo's 612 particles: 20 chunks
-    parallelFor((n + kChunk - 1) / kChunk, par(Phase::Water).perChunk(kChunk),
-                [&](std::int64_t c) ICEDEM_LOOP_BODY {
-                  const std::int64_t begin = c * kChunk;
-                  const std::int64_t end = std::min(n, begin + kChunk);
+  // Chunks of kChunk particles (of the awake list with sleeping on, else of all): whole packs
+  // (waterPacks, waterListPacks), the remainder one by one.
+  constexpr std::int64_t kChunk = 4 * kWaterLanes;  // the demo's 612 particles: 20 chunks
+  const auto* awake = awakeSubset();
+  const std::int64_t items = awake ? static_cast<std::int64_t>(awake->size()) : n;
+  parallelFor((items + kChunk - 1) / kChunk, par(Phase::Water).perChunk(kChunk),
+              [&](std::int64_t c) ICEDEM_LOOP_BODY {
+                const std::int64_t begin = c * kChunk;
+                const std::int64_t end = std::min(items, begin + kChunk);
+                std::uint32_t fronts[kChunk];
+                int count = 0;
+                if (awake) {
+                  count = waterListPacks(arrays, awake->data() + begin, end - begin, fronts);
+                } else {
                   const std::int64_t packed = begin + (end - begin) / kWaterLanes * kWaterLanes;
-                  std::uint32_t fronts[kChunk];
-                  const int count = waterPacks(arrays, begin, packed, fronts);
-                  for (int k = 0; k < count; ++k) advanceFront(fronts[k]);
+                  count = waterPacks(arrays, begin, packed, fronts);
                   for (std::int64_t i = packed; i < end; ++i)
-                    if (waterOne(arrays, i)) advanceFront(i);
-                });
-  }
+                    if (waterOne(arrays, i)) fronts[count++] = static_cast<std::uint32_t>(i);
+                }
+                for (int k = 0; k < count; ++k) advanceFront(fronts[k]);
+              });
   if (!any_front.load(std::memory_order_relaxed)) return;
   std::uint8_t* set = flood_.flooded.data();
   parallelFor(n, par(Phase::Water), [&](std::int64_t i) {

@@ -67,26 +67,51 @@ inline bool anyLane(I m) {
   return any;
 }
 
-/// waterOne on particles i0 .. i0 + W - 1; the particles with a front go to fronts. Returns
-/// their count.
+/// The particles of a pack: i0 + l (a run of consecutive particles, whole vectors) or ids[l]
+/// (a list, lane by lane, the 8-lane gather of the bond kernel).
 template <int W>
-[[gnu::always_inline]] inline int waterPack(const WaterArrays& a, std::int64_t i0,
+struct Run {
+  using D = typename Lanes<W>::D;
+  std::int64_t i0;
+  std::int64_t index(int l) const { return i0 + l; }
+  V3<D> vec(const Vec3* field) const { return loadRun<W>(field + i0); }
+  D scalar(const double* p) const {
+    D v;
+    std::memcpy(&v, p + i0, sizeof(D));
+    return v;
+  }
+  void store(Vec3* field, const V3<D>& v) const { storeRun<W>(field + i0, v); }
+};
+template <int W>
+struct List {
+  using D = typename Lanes<W>::D;
+  const std::uint32_t* ids;
+  std::int64_t index(int l) const { return ids[l]; }
+  V3<D> vec(const Vec3* field) const { return gather<W>(field, ids); }
+  D scalar(const double* p) const {
+    return lanesOf<D>([&](int l) { return p[ids[l]]; }, std::make_index_sequence<W>());
+  }
+  void store(Vec3* field, const V3<D>& v) const {
+    for (int l = 0; l < W; ++l) field[ids[l]] = get(v, l);
+  }
+};
+
+/// waterOne on the W particles of `at`; the particles with a front go to fronts. Returns
+/// their count.
+template <int W, class At>
+[[gnu::always_inline]] inline int waterPack(const WaterArrays& a, const At& at,
                                             std::uint32_t* fronts) {
   using D = typename Lanes<W>::D;
   using I = typename Lanes<W>::I;
   const auto seq = std::make_index_sequence<W>();
-  const auto load = [&](const double* p) {
-    D v;
-    std::memcpy(&v, p + i0, sizeof(D));
-    return v;
-  };
+  const auto load = [&](const double* p) { return at.scalar(p); };
   const D zero{};
-  const V3<D> x = loadRun<W>(a.position + i0);
+  const V3<D> x = at.vec(a.position);
   const D r = load(a.radius);
-  V3<D> f = loadRun<W>(a.force + i0);
+  V3<D> f = at.vec(a.force);
   f.z = f.z - load(a.mass) * a.gravity;
   if (!a.water) {
-    storeRun<W>(a.force + i0, f);
+    at.store(a.force, f);
     return 0;
   }
   // s = clamp(z_w - (z - r), 0, 2r), as std::clamp: v < lo ? lo : hi < v ? hi : v.
@@ -95,12 +120,12 @@ template <int W>
   const D s = depth < zero ? zero : (two_r < depth ? two_r : depth);
   const I wet = s > zero;
   if (!anyLane<I, W>(wet)) {
-    storeRun<W>(a.force + i0, f);
+    at.store(a.force, f);
     return 0;
   }
   const D vol = law::kPi * s * s * (3.0 * r - s) / 3.0;
   const I sealed =
-      lanesOf<I>([&](int l) { return std::int64_t{a.flooded[i0 + l] != 0 ? 0 : -1}; }, seq);
+      lanesOf<I>([&](int l) { return std::int64_t{a.flooded[at.index(l)] != 0 ? 0 : -1}; }, seq);
   const D base = load(a.sealed_base);
   const D cell = load(a.cell_area);
   const D dz = a.surface_z - (x.z + r);
@@ -111,7 +136,7 @@ template <int W>
   displaced = (over & ~prism) ? displaced + cell * dz : displaced;
   f.z = wet ? f.z + a.rho_g * displaced : f.z;
 
-  const V3<D> v = loadRun<W>(a.velocity + i0);
+  const V3<D> v = at.vec(a.velocity);
   const V3<D> u{v.x - a.current.x(), v.y - a.current.y(), v.z - a.current.z()};
   const D u2 = dot(u, u);
   const I drag = wet & (u2 > zero);
@@ -133,23 +158,23 @@ template <int W>
     const D k = a.k_lin * ap * sqrt(u2);
     f = select(drag, f - k * u, f);
   }
-  storeRun<W>(a.force + i0, f);
+  at.store(a.force, f);
 
-  const V3<D> w = loadRun<W>(a.angular_velocity + i0);
+  const V3<D> w = at.vec(a.angular_velocity);
   const D w2 = dot(w, w);
   const I spin = wet & (w2 > zero);
   if (anyLane<I, W>(spin)) {
     const D r2 = r * r;
     const D frac = vol / (4.0 / 3.0 * law::kPi * r2 * r);
     const D k = a.k_rot * r2 * r2 * r * frac * sqrt(w2);
-    const V3<D> t = loadRun<W>(a.torque + i0);
-    storeRun<W>(a.torque + i0, select(spin, t - k * w, t));
+    const V3<D> t = at.vec(a.torque);
+    at.store(a.torque, select(spin, t - k * w, t));
   }
 
   const I front = wet & over;
   int count = 0;
   for (int l = 0; l < W; ++l)
-    if (front[l]) fronts[count++] = static_cast<std::uint32_t>(i0 + l);
+    if (front[l]) fronts[count++] = static_cast<std::uint32_t>(at.index(l));
   return count;
 }
 
@@ -161,8 +186,17 @@ __attribute__((target_clones("avx2", "default")))
 int waterPacks4(const WaterArrays& a, std::int64_t begin, std::int64_t end,
                 std::uint32_t* fronts) {
   int count = 0;
-  for (std::int64_t i = begin; i < end; i += 4) count += waterPack<4>(a, i, fronts + count);
+  for (std::int64_t i = begin; i < end; i += 4) count += waterPack<4>(a, Run<4>{i}, fronts + count);
   return count;
+}
+#if defined(ICEDEM_SIMD_AVX512) && !defined(__AVX2__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+int waterListPacks4(const WaterArrays& a, const std::uint32_t* ids, std::int64_t count,
+                    std::uint32_t* fronts) {
+  int n = 0;
+  for (std::int64_t k = 0; k < count; k += 4) n += waterPack<4>(a, List<4>{ids + k}, fronts + n);
+  return n;
 }
 
 #if defined(ICEDEM_SIMD_AVX512)
@@ -170,35 +204,68 @@ int waterPacks4(const WaterArrays& a, std::int64_t begin, std::int64_t end,
 ICEDEM_AVX512 __attribute__((flatten)) int waterPacks8(const WaterArrays& a, std::int64_t begin,
                                                        std::int64_t end, std::uint32_t* fronts) {
   int count = 0;
-  for (std::int64_t i = begin; i < end; i += 8) count += waterPack<8>(a, i, fronts + count);
+  for (std::int64_t i = begin; i < end; i += 8) count += waterPack<8>(a, Run<8>{i}, fronts + count);
   return count;
+}
+ICEDEM_AVX512 __attribute__((flatten)) int waterListPacks8(const WaterArrays& a,
+                                                           const std::uint32_t* ids,
+                                                           std::int64_t count,
+                                                           std::uint32_t* fronts) {
+  int n = 0;
+  for (std::int64_t k = 0; k < count; k += 8) n += waterPack<8>(a, List<8>{ids + k}, fronts + n);
+  return n;
 }
 #endif
 
 using PacksFn = int (*)(const WaterArrays&, std::int64_t, std::int64_t, std::uint32_t*);
+using ListPacksFn = int (*)(const WaterArrays&, const std::uint32_t*, std::int64_t, std::uint32_t*);
 
-/// The widest packs this CPU runs.
-PacksFn detected() {
+bool wide() {
 #if defined(ICEDEM_SIMD_AVX512)
-  if (cpuRunsAvx512()) return &waterPacks8;
+  static const bool runs = cpuRunsAvx512();
+  return runs;
+#else
+  return false;
 #endif
-  return &waterPacks4;
+}
+
+/// The packs of `lanes` lanes (0: the widest this CPU runs).
+int chooseLanes(int lanes) {
+  if (lanes == 0) return wide() ? 8 : 4;
+  if (lanes == 8 && !wide())
+    throw std::invalid_argument("waterPacks: no 8-lane packs on this CPU or build");
+  if (lanes != 4 && lanes != 8) throw std::invalid_argument("waterPacks: lanes must be 0, 4 or 8");
+  return lanes;
 }
 
 }  // namespace
 
 int waterPacks(const WaterArrays& a, std::int64_t begin, std::int64_t end, std::uint32_t* fronts,
                int lanes) {
-  static const PacksFn widest = detected();
-  PacksFn packs = widest;
-  if (lanes == 4) packs = &waterPacks4;
-  if (lanes == 8 && widestWaterLanes() != 8)
-    throw std::invalid_argument("waterPacks: no 8-lane packs on this CPU or build");
-  return packs(a, begin, end, fronts);
+#if defined(ICEDEM_SIMD_AVX512)
+  if (chooseLanes(lanes) == 8) return waterPacks8(a, begin, end, fronts);
+#else
+  chooseLanes(lanes);
+#endif
+  return waterPacks4(a, begin, end, fronts);
+}
+
+int waterListPacks(const WaterArrays& a, const std::uint32_t* ids, std::int64_t count,
+                   std::uint32_t* fronts, int lanes) {
+  const int w = chooseLanes(lanes);
+  const std::int64_t packed = count / w * w;
+  int n = 0;
+#if defined(ICEDEM_SIMD_AVX512)
+  if (w == 8) n = waterListPacks8(a, ids, packed, fronts);
+#endif
+  if (w == 4) n = waterListPacks4(a, ids, packed, fronts);
+  for (std::int64_t k = packed; k < count; ++k)
+    if (waterOne(a, ids[k])) fronts[n++] = ids[k];
+  return n;
 }
 
 int widestWaterLanes() {
-  return detected() == &waterPacks4 ? 4 : 8;
+  return wide() ? 8 : 4;
 }
 
 }  // namespace icedem::ice::detail

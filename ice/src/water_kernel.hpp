@@ -55,6 +55,13 @@ bool waterOne(const WaterArrays& a, std::int64_t i);
 int waterPacks(const WaterArrays& a, std::int64_t begin, std::int64_t end, std::uint32_t* fronts,
                int lanes = 0);
 
+/// waterOne for the particles ids[0 .. count) (distinct; the awake list of sleeping ice), in
+/// packs gathered lane by lane and the last count % lanes one at a time, bitwise the same
+/// forces. Writes the particles for which waterOne would return true to fronts (room for count
+/// entries) in the order of ids, and returns their count. lanes as for waterPacks.
+int waterListPacks(const WaterArrays& a, const std::uint32_t* ids, std::int64_t count,
+                   std::uint32_t* fronts, int lanes = 0);
+
 /// The widest packs of waterPacks on this CPU and build: 8 or 4.
 int widestWaterLanes();
 

@@ -1,12 +1,13 @@
-// Unit tests of ice/src/water_kernel.cpp: the packs of waterPacks (4 lanes, and 8 with AVX-512)
-// against waterOne, bitwise, on random particles that reach every branch of the law (dry, wet,
-// fully under; flooded and sealed, with and without a prism; water over the top or not; at
-// rest in the current and moving; spinning or not), and waterOne against the closed forms of
-// docs/model.md#buoyancy and #drag for single particles.
+// Unit tests of ice/src/water_kernel.cpp: the packs of waterPacks and waterListPacks (4 lanes,
+// and 8 with AVX-512) against waterOne, bitwise, on random particles that reach every branch of the
+// law (dry, wet, fully under; flooded and sealed, with and without a prism; water over the top or
+// not; at rest in the current and moving; spinning or not), and waterOne against the closed forms
+// of docs/model.md#buoyancy and #drag for single particles.
 #include "water_kernel.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -107,6 +108,39 @@ std::vector<int> laneCounts() {
 TEST(WaterKernel, PacksGiveWaterOnesBits) {
   for (int lanes : laneCounts())
     for (std::uint64_t seed : {1u, 2u, 3u}) expectPacksAreWaterOne(WaterCase(seed), lanes);
+}
+
+/// waterListPacks on a shuffled subset of the particles (an awake list) against waterOne on the
+/// same ids; the other particles must keep their forces.
+void expectListPacksAreWaterOne(WaterCase c, int lanes, std::uint64_t seed) {
+  std::vector<std::uint32_t> ids;
+  std::mt19937_64 rng(seed);
+  for (std::uint32_t i = 0; i < c.x.size(); ++i)
+    if (rng() % 3 != 0) ids.push_back(i);  // about two thirds awake
+  std::shuffle(ids.begin(), ids.end(), rng);
+  ids.resize(ids.size() - 3);  // a count that is not a multiple of 4 or 8: a remainder too
+  WaterCase one = c;
+  const WaterArrays a1 = one.arrays();
+  std::vector<std::uint32_t> fronts_one;
+  for (auto i : ids)
+    if (waterOne(a1, i)) fronts_one.push_back(i);
+  std::vector<std::uint32_t> fronts(ids.size());
+  const int count = waterListPacks(c.arrays(), ids.data(), static_cast<std::int64_t>(ids.size()),
+                                   fronts.data(), lanes);
+  fronts.resize(count);
+  EXPECT_TRUE(sameBits(one.force, c.force)) << lanes << " lanes, list: forces differ";
+  EXPECT_TRUE(sameBits(one.torque, c.torque)) << lanes << " lanes, list: torques differ";
+  EXPECT_EQ(fronts, fronts_one) << lanes << " lanes, list";
+}
+
+TEST(WaterKernel, ListPacksGiveWaterOnesBits) {
+  for (int lanes : laneCounts())
+    for (std::uint64_t seed : {7u, 8u}) {
+      expectListPacksAreWaterOne(WaterCase(seed), lanes, seed);
+      WaterCase column(seed + 10);
+      column.winkler = false;
+      expectListPacksAreWaterOne(column, lanes, seed);
+    }
 }
 
 TEST(WaterKernel, PacksGiveWaterOnesBitsWithTheColumnRuleAndWithoutWater) {
