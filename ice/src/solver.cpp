@@ -10,13 +10,19 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bond_kernel.hpp"
 #include "icedem/ice/laws.hpp"
 #include "icedem/ice/parallel.hpp"
 #include "solver_detail.hpp"
+#include "water_kernel.hpp"
 
 namespace icedem::ice {
 
 using namespace detail;
+
+SimdLanes simdLanes() {
+  return {bondKernel().lanes, widestWaterLanes()};
+}
 
 IceSolver::IceSolver(const IceParams& params) : params_(params) {
   initialise(levelIceSheet(params));

@@ -20,6 +20,7 @@
 #include "cli/cli.hpp"
 #include "cli/commands.hpp"
 #include "errors.hpp"
+#include "icedem/ice/solver.hpp"
 #include "io/json_io.hpp"
 #include "io/results_writer.hpp"
 #include "sim/checkpoint.hpp"
@@ -139,6 +140,8 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       out["time_step"] = sim.timeStep();
       out["phases"] = sim.phaseTimes();
       out["peak_memory_mib"] = peakMemoryMiB();
+      const ice::SimdLanes lanes = ice::simdLanes();
+      out["simd_lanes"] = {{"bonds", lanes.bonds}, {"water", lanes.water}};
       out["git_commit"] = git_commit;
     }
     if (globals.json) {
@@ -147,10 +150,11 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
     }
     std::cout << fmt::format(
         "{} particles, {} steps on {} threads in {:.3f} s: {:.3g} particle-steps/s "
-        "({:.1f} steps/s), peak memory {:.0f} MiB\n",
+        "({:.1f} steps/s), peak memory {:.0f} MiB; SIMD packs of {} bonds, {} particles\n",
         out["particles"].get<long>(), args->steps, out["threads"].get<int>(),
         out["wall_seconds"].get<double>(), out["particle_steps_per_second"].get<double>(),
-        out["steps_per_second"].get<double>(), out["peak_memory_mib"].get<double>());
+        out["steps_per_second"].get<double>(), out["peak_memory_mib"].get<double>(),
+        out["simd_lanes"]["bonds"].get<int>(), out["simd_lanes"]["water"].get<int>());
     std::cout << fmt::format(
         "  awake: {:.3g} awake particle-steps/s (mean awake fraction {:.3f}), all particles: "
         "{:.3g} particle-steps/s\n",

@@ -157,6 +157,14 @@ enum class Phase : std::uint8_t {
 };
 inline constexpr int kPhaseCount = 8;
 
+/// SIMD lanes of the step's packed kernels on this CPU and build: 8 with AVX-512, else 4
+/// (docs/performance.md). The results do not depend on them; `icedem bench` reports them.
+struct SimdLanes {
+  int bonds;  ///< bonds per pack of the bond kernel
+  int water;  ///< particles per pack of the water pass
+};
+SimdLanes simdLanes();
+
 /// Seconds spent per phase, accumulated since construction (benchmarks, `icedem bench`).
 struct PhaseTimes {
   double neighbours = 0.0;  ///< beginStep: zeroing and Verlet-list upkeep
