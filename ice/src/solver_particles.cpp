@@ -6,7 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "icedem/ice/laws.hpp"
 #include "icedem/ice/parallel.hpp"
 #include "icedem/ice/solver.hpp"
 #include "solver_detail.hpp"

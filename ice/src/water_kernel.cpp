@@ -6,7 +6,6 @@
 #include "water_kernel.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
