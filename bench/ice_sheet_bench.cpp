@@ -1,6 +1,6 @@
 // Benchmarks of the ice solver on the intact floating Table 1 sheet (200 m × 80 m × 0.6 m,
 // ≈51,000 spheres, ≈152,000 bonds; scenes.hpp levelIceSheet). Each benchmark runs with
-// 1 and 2 OpenMP threads and reports wall-clock time (UseRealTime) and, for the full
+// 1 and 2 threads and reports wall-clock time (UseRealTime) and, for the full
 // step, particle_steps_per_second = particles × steps / wall (as `icedem bench` reports it).
 // The second argument is the packing: 0 the hexagonal lattice (IceParams' default), 1 the
 // random packing with the default ice.size_spread (docs/model.md#packing; the default of

@@ -12,4 +12,4 @@ add_library(icedem::coupling ALIAS coupling)
 target_include_directories(coupling PUBLIC include)
 # Bullet stays PRIVATE: no Bullet type appears in coupling's public headers (docs/architecture.md).
 target_link_libraries(coupling PUBLIC icedem::ice icedem::ship
-                      PRIVATE PkgConfig::BULLET64 OpenMP::OpenMP_CXX icedem_warnings)
+                      PRIVATE PkgConfig::BULLET64 icedem_warnings)

@@ -5,6 +5,7 @@ set(ICE_SOURCES
     src/floes.cpp
     src/laws.cpp
     src/neighbours.cpp
+    src/parallel.cpp
     src/params.cpp
     src/random_packing.cpp
     src/scenes.cpp
@@ -19,7 +20,7 @@ set(ICE_SOURCES
 add_library(ice STATIC ${ICE_SOURCES})
 add_library(icedem::ice ALIAS ice)
 target_include_directories(ice PUBLIC include)
-target_link_libraries(ice PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX CGAL::CGAL icedem_warnings)
+target_link_libraries(ice PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL icedem_warnings)
 # The SIMD kernels (bond_kernel.cpp, water_kernel.cpp, on src/simd_lanes.hpp): sqrt vectorises
 # only without errno (same results, errno untouched); no FMA contraction in any clone or with
 # ICEDEM_NATIVE, so every build gives the same bits. -Wno-psabi: their lane vectors pass

@@ -11,7 +11,7 @@ packages=(
   python3 python3-numpy python3-h5py python3-matplotlib
 )
 if [[ "${1:-}" == "--dev" ]]; then
-  packages+=(clang clang-format libclang-rt-14-dev libomp-dev)  # libomp-dev: OpenMP for clang (fuzz build)
+  packages+=(clang clang-format libclang-rt-14-dev)  # clang: the fuzz build
 fi
 
 missing=()

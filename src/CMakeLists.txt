@@ -41,7 +41,7 @@ foreach(module ice ship coupling)
 endforeach()
 target_link_libraries(icedem_app
   PUBLIC Eigen3::Eigen CLI11::CLI11 tomlplusplus::tomlplusplus spdlog::spdlog fmt::fmt
-         nlohmann_json::nlohmann_json hdf5::hdf5 OpenMP::OpenMP_CXX
+         nlohmann_json::nlohmann_json hdf5::hdf5
   PRIVATE icedem_warnings)
 
 add_executable(icedem main.cpp)

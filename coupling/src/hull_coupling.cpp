@@ -1,7 +1,5 @@
 #include "icedem/coupling/hull_coupling.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -129,7 +127,7 @@ struct HullIceCoupling::Impl {
   void ensureParticles(std::uint32_t n);
   void reserveCandidates(const ice::ParticleModel& particles);
   std::size_t cand_reserved = 0;  ///< candidates the per-step arrays have room for
-  int threadCount() const { return threads > 0 ? threads : omp_get_max_threads(); }
+  int threadCount() const { return threads > 0 ? threads : ice::defaultThreads(); }
   /// The split of a loop over candidates (ice/parallel.hpp: inline up to parallel_min).
   ice::Parallel overCandidates() const { return {threadCount(), parallel_min}; }
   bool incident(std::uint32_t t, const FeatureKey& key) const;

@@ -2,8 +2,6 @@
 // step itself: the stages in order with the driver's hooks, and its first stage, beginStep.
 #include "icedem/ice/solver.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -155,7 +153,7 @@ std::uint32_t IceSolver::intactBondCount() const {
 }
 
 void IceSolver::setThreads(int n) {
-  const int threads = std::max(1, n > 0 ? n : omp_get_num_procs());
+  const int threads = std::max(1, n > 0 ? n : defaultThreads());
   for (auto& p : par_) p.threads = threads;
 }
 

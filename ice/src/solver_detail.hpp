@@ -2,8 +2,7 @@
 // the per-stage timer, capacity growth.
 #pragma once
 
-#include <omp.h>
-
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -15,8 +14,9 @@ namespace icedem::ice::detail {
 constexpr std::uint32_t kSideJ = 0x80000000u;  // incidence entry: the particle is the pair's j
 constexpr std::uint32_t kIdMask = 0x7fffffffu;
 
+/// Wall-clock seconds (monotonic) for the phase timers.
 inline double now() {
-  return omp_get_wtime();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 /// Adds the time since `start` to `acc` on scope exit.

@@ -671,7 +671,8 @@ std::vector<Entry> buildSchema() {
       [](auto& c) -> auto& { return c.analysis.steady_end; }));
   // ---- [solver] ----
   s.push_back(integer(
-      "solver.threads", "", 0, Range{0, 4096}, "OpenMP threads; 0: all cores",
+      "solver.threads", "", 0, Range{0, 4096},
+      "threads of the step; 0: OMP_NUM_THREADS if set, else the CPUs of the process's affinity",
       [](auto& c) -> auto& { return c.solver.threads; }));
   s.push_back(boolean(
       "solver.sleeping", false,

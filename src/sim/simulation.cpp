@@ -1,6 +1,5 @@
 #include "sim/simulation.hpp"
 
-#include <omp.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -198,7 +197,7 @@ namespace {
 
 int resolveThreads(int requested, int from_case) {
   int n = requested > 0 ? requested : from_case;
-  return n > 0 ? n : omp_get_max_threads();
+  return n > 0 ? n : ice::defaultThreads();
 }
 
 }  // namespace
@@ -267,7 +266,6 @@ struct Simulation::Impl {
         material(caseSheetMaterial(c)),
         ice(material.inverse.params) {
     config.ice = material.inverse.params;  // the bonds in use, for everything below
-    omp_set_num_threads(threads);
     ice.setThreads(threads);
     if (c.solver.sleeping) {
       try {

@@ -2,11 +2,15 @@
 // libraries' defaults (loops of a few thousand items and more) or a low threshold (64 items), per
 // phase ("unit": the ice's phases and the hull coupling). It times a stretch of steps on the
 // defaults and one with every unit on the low threshold (cut short once it is the slower as a
-// whole), reads each unit's own time per step in both, and keeps the low threshold for the units
-// that were clearly faster on it (by kMargin). Measured on the 2-vCPU machine for the demo's 612
-// spheres (docs/performance.md#small-sheets): the bond and water phases gain from the threads, the
-// light ones (integration, the checks, contacts) lose, since a fork/join costs 2 us there; and on
-// loaded cores every fork/join waits for a scheduler slice, so no fixed split is right
+// whole), reads each unit's own time per step in both, and picks the units that were clearly
+// faster on it (by kMargin). That pick is then timed as well, and held only if the units' total
+// per step is below the defaults' (threads busy on one unit can slow the others, as in the
+// 2-vCPU VM's slow mode). Measured on the
+// 2-vCPU machine for the demo's 612 spheres (docs/performance.md#small-sheets): the bond and
+// water phases gain from the threads, the light ones (integration, the checks, contacts) can
+// lose, since a fork/join costs 0.4–1.8 us there
+// (docs/performance.md#a-thread-team-for-the-step-2026-12-24);
+// and on loaded cores every fork/join waits for a scheduler slice, so no fixed split is right
 // everywhere. The results do not depend on the split (every item is computed by one thread, sums
 // are in a fixed order: docs/architecture.md#one-time-step), so the choice changes only the wall
 // time.
@@ -92,23 +96,42 @@ class SplitTuner {
         Mask winner = 0;
         const UnitSeconds low = unitsSinceStart();
         const double per_low = 1.0 / static_cast<double>(count_);
-        const double per_default = 1.0 / static_cast<double>(kTrialSteps);
         for (int u = 0; u < units_; ++u)
-          if (low[u] * per_low < kMargin * default_units_[u] * per_default) winner |= Mask{1} << u;
-        hold_ =
-            winner == last_winner_ && held_once_ ? std::min(2 * hold_, kLongestHold) : kFirstHold;
-        last_winner_ = winner;
-        held_once_ = true;
-        setMask(winner);
-        phase_ = Phase::Hold;
+          if (low[u] * per_low < kMargin * default_units_[u] * perDefault()) winner |= Mask{1} << u;
+        if (winner == 0 || winner == all_) {  // nothing new to time: the two trials decide
+          hold(winner == all_ && !lost_early &&
+                       total(low) * per_low < total(default_units_) * perDefault()
+                   ? winner
+                   : 0);
+        } else {
+          setMask(winner);
+          phase_ = Phase::TrialWinner;
+        }
         break;
       }
+      case Phase::TrialWinner:  // a whole trial: its units were each faster on the low one
+        hold(total(unitsSinceStart()) < total(default_units_) ? mask_ : 0);
+        break;
     }
     restart(output_seconds);
   }
 
  private:
-  enum class Phase { TrialDefault, TrialLow, Hold };
+  enum class Phase { TrialDefault, TrialLow, TrialWinner, Hold };
+  static double perDefault() { return 1.0 / static_cast<double>(kTrialSteps); }
+  double total(const UnitSeconds& t) const {
+    double sum = 0.0;
+    for (int u = 0; u < units_; ++u) sum += t[u];
+    return sum;
+  }
+  /// Holds `mask`; the hold doubles while the same mask wins.
+  void hold(Mask mask) {
+    hold_ = mask == last_winner_ && held_once_ ? std::min(2 * hold_, kLongestHold) : kFirstHold;
+    last_winner_ = mask;
+    held_once_ = true;
+    setMask(mask);
+    phase_ = Phase::Hold;
+  }
   void setMask(Mask mask) {
     if (mask != mask_) apply_(mask);
     mask_ = mask;

@@ -118,7 +118,7 @@ class HullIceCoupling {
   std::span<const ContactRecord> contacts() const;  ///< this step's contacts, by particle
   const CouplingTimes& times() const;
   void resetTimes();
-  void setThreads(int n);  ///< OpenMP threads of the per-sphere loops (<= 0: OpenMP default)
+  void setThreads(int n);  ///< threads of the per-sphere loops (<= 0: ice::defaultThreads())
   static constexpr std::int64_t kDefaultParallelThreshold = 1024;  ///< candidates
   /// The per-sphere loops run in parallel only from this many candidate spheres on (default
   /// kDefaultParallelThreshold): the serial cost is ~0.05 us per candidate, so a smaller loop does
