@@ -1,10 +1,10 @@
 // The thread team behind parallel.hpp's loops
 // (docs/performance.md#a-thread-team-for-the-step-2026-12-24): the caller and threads − 1 standing
 // workers share a loop's items in guided chunks. A thread that waits (a worker for the next loop,
-// the caller for the workers) spins for a while, then sleeps on a futex; OMP_WAIT_POLICY=passive
-// makes it sleep at once, as libgomp's threads do. The futex is called directly on Linux:
-// std::atomic::wait first calls sched_yield in a loop, and on cores busy with other processes each
-// yield hands the core away for a scheduler slice.
+// the caller for the workers) spins for a while, then sleeps on a futex; OMP_WAIT_POLICY=passive,
+// or a team with more threads than CPUs, makes it sleep at once, as libgomp's threads do. The futex
+// is called directly on Linux: std::atomic::wait first calls sched_yield in a loop, and on cores
+// busy with other processes each yield hands the core away for a scheduler slice.
 #include "icedem/ice/parallel.hpp"
 
 #include <sched.h>
@@ -41,12 +41,23 @@ inline void cpuRelax() {
 #endif
 }
 
-/// Pauses a waiting thread spins before it sleeps (≈ 20–60 µs on x86-64: longer than the
-/// serial stretches between the step's loops, far shorter than a scheduler time slice).
-int spinLimit() {
+bool passivePolicy() {
   const char* policy = std::getenv("OMP_WAIT_POLICY");
-  return policy && strcasecmp(policy, "passive") == 0 ? 0 : 2048;
+  return policy && strcasecmp(policy, "passive") == 0;
 }
+
+/// The CPUs of the process's affinity mask (as `nproc` counts them; at least 1).
+int affinityCpus() {
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  if (sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) > 0)
+    return CPU_COUNT(&cpus);
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+/// Pauses a waiting thread spins before it sleeps (≈ 37 µs on this x86-64 VM: longer than the
+/// serial stretches between the step's loops, far shorter than a scheduler time slice).
+constexpr int kSpins = 2048;
 
 using Word = std::atomic<std::uint32_t>;
 static_assert(sizeof(Word) == sizeof(std::uint32_t) && Word::is_always_lock_free,
@@ -100,6 +111,10 @@ class Team {
     std::unique_lock lock(busy_, std::try_to_lock);
     if (!lock.owns_lock()) return false;
     grow(threads - 1);
+    // No spinning with the passive policy, or with more team threads than CPUs: a spinning
+    // thread would hold a CPU that another thread of the team waits for.
+    const int team = static_cast<int>(workers_.size()) + 1;
+    spins_.store(passive_ || team > cpus_ ? 0 : kSpins, std::memory_order_relaxed);
     job_ = {range, ctx, n, std::max<std::int64_t>(1, threads)};
     next_.store(0, std::memory_order_relaxed);
     acks_.store(0, std::memory_order_relaxed);
@@ -114,7 +129,7 @@ class Team {
     }
     const auto all = static_cast<std::uint32_t>(workers_.size());
     for (std::uint32_t a = acks_.load(std::memory_order_acquire); a != all;)
-      a = awaitChange(acks_, a, caller_sleeping_, spins_);
+      a = awaitChange(acks_, a, caller_sleeping_, spins_.load(std::memory_order_relaxed));
     if (mine) std::rethrow_exception(mine);
     if (error_) std::rethrow_exception(error_);
     return true;
@@ -161,7 +176,8 @@ class Team {
 
   void work(int index, std::uint32_t seen) {
     for (;;) {
-      seen = awaitChange(generation_, seen, workers_sleeping_, spins_);
+      seen =
+          awaitChange(generation_, seen, workers_sleeping_, spins_.load(std::memory_order_relaxed));
       if (quit_.load()) return;
       if (index + 1 < job_.threads) {
         try {
@@ -176,7 +192,9 @@ class Team {
     }
   }
 
-  const int spins_ = spinLimit();
+  const bool passive_ = passivePolicy();
+  const int cpus_ = affinityCpus();
+  std::atomic<int> spins_{kSpins};
   std::mutex busy_;
   std::vector<std::thread> workers_;
   Job job_;
@@ -206,11 +224,7 @@ int defaultThreads() {
     const long n = std::strtol(env, &end, 10);
     if (end != env && n > 0 && n <= 4096) return static_cast<int>(n);
   }
-  cpu_set_t cpus;
-  CPU_ZERO(&cpus);
-  if (sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) > 0)
-    return CPU_COUNT(&cpus);
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return detail::affinityCpus();
 }
 
 }  // namespace icedem::ice
