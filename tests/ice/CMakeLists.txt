@@ -10,7 +10,21 @@ gtest_discover_tests(ice_tests PROPERTIES LABELS unit)
 # The thread team (ice/src/parallel.cpp) under ThreadSanitizer: parallel_test.cpp and the team
 # alone, built with -fsanitize=thread (two files: the rest cannot mix with TSan, and the ASan
 # build already adds its own sanitizers). Labelled unit, so the Release tests run it.
+# Skipped, with a message, where a TSan program cannot run (kernels with more mmap randomisation
+# than GCC 12's TSan supports).
 if(NOT ICEDEM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -fsanitize=thread)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=thread)
+  check_cxx_source_runs("#include <thread>\nint main() { std::thread t([] {}); t.join(); }"
+                        ICEDEM_TSAN_RUNS)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(NOT ICEDEM_TSAN_RUNS)
+    message(STATUS "ThreadSanitizer programs do not run here: the tsan.* tests are skipped")
+  endif()
+endif()
+if(ICEDEM_TSAN_RUNS)
   add_executable(parallel_tsan_tests parallel_test.cpp ${PROJECT_SOURCE_DIR}/ice/src/parallel.cpp)
   target_include_directories(parallel_tsan_tests PRIVATE ${PROJECT_SOURCE_DIR}/ice/include)
   target_compile_options(parallel_tsan_tests PRIVATE -fsanitize=thread -O1 -g1)
