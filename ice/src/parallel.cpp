@@ -17,6 +17,7 @@
 #include <cstring>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -150,11 +151,17 @@ class Team {
     std::int64_t threads = 1;
   };
 
+  /// Starts workers up to `workers`. Where the system refuses a thread, the team stays as it
+  /// is: the loop's items are shared by whoever runs (the caller alone at worst).
   void grow(int workers) {
     while (static_cast<int>(workers_.size()) < workers) {
       const int index = static_cast<int>(workers_.size());
       const std::uint32_t seen = generation_.load();
-      workers_.emplace_back([this, index, seen] { work(index, seen); });
+      try {
+        workers_.emplace_back([this, index, seen] { work(index, seen); });
+      } catch (const std::system_error&) {
+        return;
+      }
     }
   }
 

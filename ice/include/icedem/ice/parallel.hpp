@@ -14,7 +14,8 @@
 // laptop's performance and efficiency cores, then finish together (docs/performance.md). One
 // loop runs on the team at a time: a loop started while it is busy (from another thread, or
 // inside a loop's body) runs inline on its caller, with the same results. An exception thrown
-// by a body reaches the loop's caller once every thread has left the loop.
+// by a body reaches the loop's caller once every thread has left the loop. As with OpenMP, a
+// child of fork() must exec before it runs a parallel loop (the workers are not forked).
 #pragma once
 
 #include <algorithm>
