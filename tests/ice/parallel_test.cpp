@@ -1,7 +1,7 @@
 // Unit tests of ice/include/icedem/ice/parallel.hpp and its thread team (ice/src/parallel.cpp):
 // every loop gives the serial scan's result on two threads with the threshold at 0, over all
 // items and over a subset; the team waits for all its threads, passes exceptions on, and runs
-// a loop inline when it is busy (nested loops, two callers at once).
+// a loop inline when it is busy (nested loops, two callers at once); what 0 threads means.
 #include "icedem/ice/parallel.hpp"
 
 #include <gtest/gtest.h>
@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -134,4 +136,22 @@ TEST(ParallelTeam, AnExceptionInABodyReachesTheCallerAndTheTeamGoesOn) {
   std::vector<int> visits(10000, 0);
   parallelFor(10000, kThreads, [&](std::int64_t i) { ++visits[i]; });
   EXPECT_EQ(std::count(visits.begin(), visits.end(), 1), 10000);
+}
+
+TEST(ParallelTeam, DefaultThreadsFollowOmpNumThreadsElseTheAffinityMask) {
+  const char* saved = std::getenv("OMP_NUM_THREADS");
+  const std::string keep = saved ? saved : "";
+  unsetenv("OMP_NUM_THREADS");
+  const int cpus = defaultThreads();
+  EXPECT_GE(cpus, 1);
+  setenv("OMP_NUM_THREADS", "3", 1);
+  EXPECT_EQ(defaultThreads(), 3);
+  for (const char* bad : {"0", "-2", "many", ""}) {
+    setenv("OMP_NUM_THREADS", bad, 1);
+    EXPECT_EQ(defaultThreads(), cpus) << "'" << bad << "'";
+  }
+  if (saved)
+    setenv("OMP_NUM_THREADS", keep.c_str(), 1);
+  else
+    unsetenv("OMP_NUM_THREADS");
 }
