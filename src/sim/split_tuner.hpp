@@ -5,15 +5,13 @@
 // whole), reads each unit's own time per step in both, and picks the units that were clearly
 // faster on it (by kMargin). That pick is then timed as well, and held only if the units' total
 // per step is below the defaults' (threads busy on one unit can slow the others, as in the
-// 2-vCPU VM's slow mode). Measured on the
-// 2-vCPU machine for the demo's 612 spheres (docs/performance.md#small-sheets): the bond and
-// water phases gain from the threads, the light ones (integration, the checks, contacts) can
-// lose, since a fork/join costs 0.4–1.8 us there
-// (docs/performance.md#a-thread-team-for-the-step-2026-12-24);
-// and on loaded cores every fork/join waits for a scheduler slice, so no fixed split is right
-// everywhere. The results do not depend on the split (every item is computed by one thread, sums
-// are in a fixed order: docs/architecture.md#one-time-step), so the choice changes only the wall
-// time.
+// 2-vCPU VM's slow mode). Measured on that machine for the demo's 612 spheres
+// (docs/performance.md#small-sheets): the bond and water phases gain from the threads, the light
+// ones (integration, the checks, contacts) can lose, since a fork/join costs 0.4–1.8 us there
+// (docs/performance.md#a-thread-team-for-the-step-2026-12-24); and on loaded cores every
+// fork/join waits for a scheduler slice, so no fixed split is right everywhere. The results do not
+// depend on the split (every item is computed by one thread, sums are in a fixed order:
+// docs/architecture.md#one-time-step), so the choice changes only the wall time.
 #pragma once
 
 #include <array>
