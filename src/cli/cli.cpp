@@ -57,7 +57,9 @@ int runCliImpl(int argc, char** argv, const CommandRegistrar* extra) {
   app.add_flag("--json", g.json, "print the result as one JSON object on stdout (logs: stderr)");
   app.add_flag("-q,--quiet", g.quiet, "only warnings and errors, no progress line");
   app.add_flag("-v,--verbose", g.verbose, "debug messages");
-  app.add_option("--threads", g.threads, "worker threads (0: solver.threads / all cores)")
+  app.add_option("--threads", g.threads,
+                 "worker threads (0: solver.threads; if that is 0 too, OMP_NUM_THREADS, else the "
+                 "CPUs this process may use)")
       ->check(integerAtLeast(0))
       ->check(CLI::Range(0, 4096));
   app.footer(

@@ -16,12 +16,12 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
-#include <thread>
 
 #include "case/case_schema.hpp"
 #include "cli/cli.hpp"
 #include "cli/commands.hpp"
 #include "errors.hpp"
+#include "icedem/ice/parallel.hpp"
 #include "io/json_io.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/sweep.hpp"
@@ -83,8 +83,10 @@ json resultJson(const fs::path& dir, const json& manifest) {
           {"manifest", (dir / "sweep.json").string()}};
 }
 
-int hardwareThreads() {
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+/// The threads a sweep splits when --threads is not given: what `--threads 0` means for a run
+/// (OMP_NUM_THREADS, else the CPUs of this process's affinity mask: ice/parallel.hpp).
+int availableThreads() {
+  return ice::defaultThreads();
 }
 
 /// `--run-point DIR INDEX`: one point in the foreground (a Slurm array task). The exit
@@ -113,7 +115,7 @@ void runPoint(const SweepArgs& a, const GlobalOptions& g) {
   int threads = g.threads;
   if (threads <= 0) {
     const char* env = std::getenv("SLURM_CPUS_PER_TASK");
-    threads = env ? std::max(1, std::atoi(env)) : hardwareThreads();
+    threads = env ? std::max(1, std::atoi(env)) : availableThreads();
   }
   const std::string status = runOnePoint(dir, manifest, static_cast<std::size_t>(index), threads);
   if (status == "failed") {
@@ -243,7 +245,7 @@ void emitSlurm(const SweepArgs& a, const GlobalOptions& g, const fs::path& dir,
 /// writes the table; throws (exit 1) when interrupted or when a point failed.
 void runHere(const SweepArgs& a, const GlobalOptions& g, const fs::path& dir, json& manifest,
              int jobs) {
-  const int threads = std::max(1, (g.threads > 0 ? g.threads : hardwareThreads()) / jobs);
+  const int threads = std::max(1, (g.threads > 0 ? g.threads : availableThreads()) / jobs);
   const SweepCounts c0 = countPoints(manifest);
   if (c0.pending > 0) {
     spdlog::info("sweep of {} points ({} to run), {} at a time with {} thread(s) each, in {}",

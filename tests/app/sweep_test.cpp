@@ -95,8 +95,10 @@ Csv readCsv(const fs::path& p) {
   return csv;
 }
 
-/// Starts ICEDEM_BINARY with `args`, output into `log`. Returns the pid.
-pid_t start(const std::vector<std::string>& args, const fs::path& log) {
+/// Starts ICEDEM_BINARY with `args`, output into `log`, in this process's environment plus
+/// `extra_env` ("NAME=value" entries, put first so that they win). Returns the pid.
+pid_t start(const std::vector<std::string>& args, const fs::path& log,
+            std::vector<std::string> extra_env = {}) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -106,8 +108,12 @@ pid_t start(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<char*> argv;
   for (auto& a : all) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (auto& e : extra_env) envp.push_back(e.data());
+  for (char** e = environ; *e; ++e) envp.push_back(*e);
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, ICEDEM_BINARY, &fa, nullptr, argv.data(), environ), 0);
+  EXPECT_EQ(posix_spawn(&pid, ICEDEM_BINARY, &fa, nullptr, argv.data(), envp.data()), 0);
   posix_spawn_file_actions_destroy(&fa);
   return pid;
 }
@@ -118,8 +124,9 @@ int waitExit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-int icedem(const std::vector<std::string>& args, const fs::path& log) {
-  return waitExit(start(args, log));
+int icedem(const std::vector<std::string>& args, const fs::path& log,
+           std::vector<std::string> extra_env = {}) {
+  return waitExit(start(args, log, std::move(extra_env)));
 }
 
 // --- expansion -------------------------------------------------------------------------
@@ -378,6 +385,25 @@ TEST(Sweep, FailedPointIsReportedAndTheOthersComplete) {
   EXPECT_NE(fs::last_write_time(out / "points" / "ice.width=1.5" / "run.log"), failed_log_time);
   EXPECT_NE(readText(dir / "log2.txt").find("1 of 2 points done"), std::string::npos)
       << readText(dir / "log2.txt");
+}
+
+TEST(Sweep, WithoutThreadsTheSweepSplitsWhatTheThreadsZeroRuleGives) {
+  // No --threads: the sweep splits the threads a run's `--threads 0` would use (OMP_NUM_THREADS
+  // here; else the affinity mask's CPUs), not the machine's core count. 6 over -j 2: 3 each.
+  ScratchDir dir;
+  std::string text = tinyCase();
+  if (testing::kSanitized) text.replace(text.find("travel = 1.2"), 12, "travel = 0.6");
+  const auto case_file = dir.write("tiny.toml", text);
+  const auto out = dir / "sw";
+  ASSERT_EQ(icedem({"sweep", case_file.string(), "--vary", "ship.speed=1.5,2", "-o", out.string(),
+                    "-j", "2", "--no-plot"},
+                   dir / "log.txt", {"OMP_NUM_THREADS=6"}),
+            0)
+      << readText(dir / "log.txt");
+  EXPECT_NE(readText(dir / "log.txt").find("2 at a time with 3 thread(s) each"), std::string::npos)
+      << readText(dir / "log.txt");
+  for (const char* point : {"ship.speed=1.5", "ship.speed=2"})
+    EXPECT_EQ(readJson(out / "points" / point / "summary.json")["threads"], 3) << point;
 }
 
 TEST(Sweep, ResumeAfterSigtermRunsOnlyTheMissingPoints) {
