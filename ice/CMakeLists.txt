@@ -3,6 +3,7 @@ set(ICE_SOURCES
     src/bond_kernel.cpp
     src/calibrate.cpp
     src/floes.cpp
+    src/integration_kernel.cpp
     src/laws.cpp
     src/neighbours.cpp
     src/parallel.cpp
@@ -21,8 +22,9 @@ add_library(ice STATIC ${ICE_SOURCES})
 add_library(icedem::ice ALIAS ice)
 target_include_directories(ice PUBLIC include)
 target_link_libraries(ice PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL icedem_warnings)
-# The SIMD kernels (bond_kernel.cpp, water_kernel.cpp, on src/simd_lanes.hpp): sqrt vectorises
-# only without errno (same results, errno untouched); no FMA contraction in any clone or with
-# ICEDEM_NATIVE, so every build gives the same bits. -Wno-psabi: their lane vectors pass
-# between inlined helpers of one file only.
-set_source_files_properties(src/bond_kernel.cpp src/water_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
+# The SIMD kernels (bond_kernel.cpp, water_kernel.cpp, integration_kernel.cpp, on
+# src/simd_lanes.hpp): sqrt vectorises only without errno (same results, errno untouched); no
+# FMA contraction in any clone or with ICEDEM_NATIVE, so every build gives the same bits.
+# -Wno-psabi: their lane vectors pass between inlined helpers of one file only.
+set_source_files_properties(src/bond_kernel.cpp src/water_kernel.cpp src/integration_kernel.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")

@@ -11,6 +11,7 @@
 #include "bond_kernel.hpp"
 #include "icedem/ice/laws.hpp"
 #include "icedem/ice/parallel.hpp"
+#include "integration_kernel.hpp"
 #include "solver_detail.hpp"
 #include "water_kernel.hpp"
 
@@ -19,7 +20,7 @@ namespace icedem::ice {
 using namespace detail;
 
 SimdLanes simdLanes() {
-  return {bondKernel().lanes, widestWaterLanes()};
+  return {bondKernel().lanes, widestWaterLanes(), widestIntegrationLanes()};
 }
 
 IceSolver::IceSolver(const IceParams& params) : params_(params) {
@@ -276,37 +277,43 @@ void IceSolver::beginStep() {
   // v_n ≈ v_{n-1/2} + F_{n-1} dt/(2m), read from the forces of the last step before
   // they are zeroed. Prescribed (kFixed) particles keep their given velocities; held
   // (kBoundary) ones have no horizontal velocity.
-  const auto n = static_cast<std::int64_t>(model_.size());
-  Vec3* f = state_.force.data();
-  Vec3* tq = state_.torque.data();
-  const Vec3* v = state_.velocity.data();
-  const Vec3* w = state_.angular_velocity.data();
-  const double* inv_m = model_.inv_mass.data();
-  const double* inv_i = model_.inv_inertia.data();
-  const std::uint8_t* flags = model_.flags.data();
-  Vec3* vd = damp_velocity_.data();
-  Vec3* wd = damp_angular_velocity_.data();
-  const double half_dt = 0.5 * dt_prev_;
-  // The Verlet-list check rides along: did some particle move more than skin/2?
-  const Vec3* x = state_.position.data();
-  const Vec3* built = neighbours_.builtAt().data();
   const bool have_list = neighbours_.builtAt().size() == model_.size();
-  const double limit2 = 0.25 * skin_ * skin_;
-  auto body = [&](std::int64_t i) ICEDEM_LOOP_BODY {
-    if (flags[i] & kFixed) {
-      vd[i] = v[i];
-      wd[i] = w[i];
-    } else {
-      vd[i] = v[i] + (inv_m[i] * half_dt) * f[i];
-      wd[i] = w[i] + (inv_i[i] * half_dt) * tq[i];
-      if (flags[i] & kBoundary) vd[i].x() = vd[i].y() = 0.0;
-    }
-    f[i].setZero();
-    tq[i].setZero();
-    return have_list && (x[i] - built[i]).squaredNorm() > limit2;
-  };
-  // The awake particles only with sleeping on (asleep: v = ω = F = 0, x where it was).
-  const bool moved = parallelAnySome(awakeSubset(), n, par(Phase::Neighbours), body);
+  const detail::PredictionArrays arrays{.flags = model_.flags.data(),
+                                        .inv_mass = model_.inv_mass.data(),
+                                        .inv_inertia = model_.inv_inertia.data(),
+                                        .velocity = state_.velocity.data(),
+                                        .angular_velocity = state_.angular_velocity.data(),
+                                        .position = state_.position.data(),
+                                        .built_at = neighbours_.builtAt().data(),
+                                        .force = state_.force.data(),
+                                        .torque = state_.torque.data(),
+                                        .damp_velocity = damp_velocity_.data(),
+                                        .damp_angular_velocity = damp_angular_velocity_.data(),
+                                        .half_dt = 0.5 * dt_prev_,
+                                        .have_list = have_list,
+                                        // The Verlet-list check rides along: did some particle
+                                        // move more than skin/2?
+                                        .limit2 = 0.25 * skin_ * skin_};
+  // The awake particles only with sleeping on (asleep: v = ω = F = 0, x where it was), in
+  // chunks of kChunk particles: whole packs (integration_kernel.hpp), the remainder one by one.
+  constexpr std::int64_t kChunk = 4 * detail::kIntegrationLanes;
+  const auto* awake = awakeSubset();
+  const std::int64_t items =
+      awake ? static_cast<std::int64_t>(awake->size()) : static_cast<std::int64_t>(model_.size());
+  const bool moved =
+      parallelAny((items + kChunk - 1) / kChunk, par(Phase::Neighbours).perChunk(kChunk),
+                  [&](std::int64_t c) ICEDEM_LOOP_BODY {
+                    const std::int64_t begin = c * kChunk;
+                    const std::int64_t end = std::min(items, begin + kChunk);
+                    if (awake)
+                      return detail::predictListPacks(arrays, awake->data() + begin, end - begin);
+                    const std::int64_t packed = begin + (end - begin) / detail::kIntegrationLanes *
+                                                            detail::kIntegrationLanes;
+                    bool any = detail::predictPacks(arrays, begin, packed);
+                    for (std::int64_t i = packed; i < end; ++i)
+                      any |= detail::predictOne(arrays, i);
+                    return any;
+                  });
   if (moved || !have_list) rebuildContacts();
   if (sleeping && lists_dirty_) rebuildActiveLists();
 }

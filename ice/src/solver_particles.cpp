@@ -8,6 +8,7 @@
 
 #include "icedem/ice/parallel.hpp"
 #include "icedem/ice/solver.hpp"
+#include "integration_kernel.hpp"
 #include "solver_detail.hpp"
 #include "water_kernel.hpp"
 
@@ -160,55 +161,45 @@ void IceSolver::computeBoundary() {
 
 // ---------------------------------------------------------------------------------------
 // Integration: leapfrog (file header). kFixed particles are left alone; kBoundary ones
-// keep their rest x, y and zero horizontal velocity.
+// keep their rest x, y and zero horizontal velocity. The per-particle update is
+// integration_kernel.hpp's, in packs of consecutive particles, or gathered from the awake list
+// with sleeping on; the same bits either way.
 void IceSolver::integrate(double dt) {
   PhaseTimer t{times_.integrate};
-  const std::uint8_t* flags = model_.flags.data();
-  const double* inv_m = model_.inv_mass.data();
-  const double* inv_i = model_.inv_inertia.data();
-  const Vec3* rest = model_.rest_position.data();
-  Vec3* x = state_.position.data();
-  Vec3* v = state_.velocity.data();
-  Vec3* w = state_.angular_velocity.data();
-  Quat* q = state_.orientation.data();
-  const Vec3* F = state_.force.data();
-  const Vec3* T = state_.torque.data();
-  const auto n = static_cast<std::int64_t>(model_.size());
-  const bool sleeping = sleep_params_.enabled;
-  const double vs2 = sleep_params_.speed * sleep_params_.speed;
-  const double ws2 = sleep_params_.angular_speed * sleep_params_.angular_speed;
-  std::uint8_t* moving = sleep_.moving.data();
-  auto body = [&](std::int64_t i) ICEDEM_LOOP_BODY {
-    if (flags[i] & kFixed) return;
-    v[i] += (inv_m[i] * dt) * F[i];
-    w[i] += (inv_i[i] * dt) * T[i];
-    // Sleep criterion (solver.hpp header): above v_s or ω_s at any step resets the timer.
-    if (sleeping && (v[i].squaredNorm() > vs2 || w[i].squaredNorm() > ws2)) moving[i] = 1;
-    if (flags[i] & kBoundary) {
-      v[i].x() = 0.0;
-      v[i].y() = 0.0;
-      x[i].x() = rest[i].x();
-      x[i].y() = rest[i].y();
-      x[i].z() += v[i].z() * dt;
-    } else {
-      x[i] += v[i] * dt;
-    }
-    // q ← dq q with dq = (1, ω dt/2), then normalised: a unit quaternion turning by
-    // 2 atan(|ω| dt/2) ≈ |ω| dt about ω (second order, no trigonometric call). Nothing in the
-    // step reads q (the bond law turns its loads with the bond frame and ω: bonds.hpp); it is
-    // state for the checkpoint. Normalising: with e = |dq q|² - 1 (= |ω dt/2|² for a unit q),
-    // 1/√(1+e) = 1 - e/2 + 3e²/8 - ...; for |e| < 1e-8 the first two terms leave 4e-17,
-    // below the rounding of |q| (no square root and no division per sphere); else exact.
-    const Vec3 h = (0.5 * dt) * w[i];
-    if (h.squaredNorm() > 0.0) {
-      Quat qn = Quat(1.0, h.x(), h.y(), h.z()) * q[i];
-      const double n2 = qn.squaredNorm();
-      const double e = n2 - 1.0;
-      qn.coeffs() *= std::abs(e) < 1e-8 ? 1.0 - 0.5 * e : 1.0 / std::sqrt(n2);
-      q[i] = qn;
-    }
-  };
-  parallelForSome(awakeSubset(), n, par(Phase::Integrate), body);
+  const IntegrationArrays arrays{.flags = model_.flags.data(),
+                                 .inv_mass = model_.inv_mass.data(),
+                                 .inv_inertia = model_.inv_inertia.data(),
+                                 .rest_position = model_.rest_position.data(),
+                                 .force = state_.force.data(),
+                                 .torque = state_.torque.data(),
+                                 .position = state_.position.data(),
+                                 .velocity = state_.velocity.data(),
+                                 .angular_velocity = state_.angular_velocity.data(),
+                                 .orientation = state_.orientation.data(),
+                                 .moving = sleep_.moving.data(),
+                                 .dt = dt,
+                                 .sleeping = sleep_params_.enabled,
+                                 .vs2 = sleep_params_.speed * sleep_params_.speed,
+                                 .ws2 = sleep_params_.angular_speed * sleep_params_.angular_speed};
+  // Chunks of kChunk particles (of the awake list with sleeping on, else of all): whole packs,
+  // the remainder one by one.
+  constexpr std::int64_t kChunk = 4 * kIntegrationLanes;
+  const auto* awake = awakeSubset();
+  const std::int64_t items =
+      awake ? static_cast<std::int64_t>(awake->size()) : static_cast<std::int64_t>(model_.size());
+  parallelFor((items + kChunk - 1) / kChunk, par(Phase::Integrate).perChunk(kChunk),
+              [&](std::int64_t c) ICEDEM_LOOP_BODY {
+                const std::int64_t begin = c * kChunk;
+                const std::int64_t end = std::min(items, begin + kChunk);
+                if (awake) {
+                  integrateListPacks(arrays, awake->data() + begin, end - begin);
+                  return;
+                }
+                const std::int64_t packed =
+                    begin + (end - begin) / kIntegrationLanes * kIntegrationLanes;
+                integratePacks(arrays, begin, packed);
+                for (std::int64_t i = packed; i < end; ++i) integrateOne(arrays, i);
+              });
   dt_prev_ = dt;
 }
 

@@ -141,7 +141,8 @@ void registerBenchCommand(CLI::App& app, GlobalOptions& globals) {
       out["phases"] = sim.phaseTimes();
       out["peak_memory_mib"] = peakMemoryMiB();
       const ice::SimdLanes lanes = ice::simdLanes();
-      out["simd_lanes"] = {{"bonds", lanes.bonds}, {"water", lanes.water}};
+      out["simd_lanes"] = {
+          {"bonds", lanes.bonds}, {"water", lanes.water}, {"integration", lanes.integration}};
       out["git_commit"] = git_commit;
     }
     if (globals.json) {

@@ -635,7 +635,8 @@ TEST(CheckpointCli, BenchFromACheckpointStartsThereAndLeavesTheRunAlone) {
   const double dt = j["time_step"].get<double>();
   EXPECT_NEAR(j["simulated_time"].get<double>(), 4050 * dt, 1e-9);
   EXPECT_GT(j["particle_steps_per_second"].get<double>(), 0.0);
-  for (const char* kernel : {"bonds", "water"}) {  // the packs' width: 4, or 8 with AVX-512
+  for (const char* kernel :
+       {"bonds", "water", "integration"}) {  // the packs' width: 4, or 8 with AVX-512
     const int lanes = j["simd_lanes"][kernel].get<int>();
     EXPECT_TRUE(lanes == 4 || lanes == 8) << kernel << ": " << lanes;
   }

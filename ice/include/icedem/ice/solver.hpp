@@ -160,8 +160,9 @@ inline constexpr int kPhaseCount = 8;
 /// SIMD lanes of the step's packed kernels on this CPU and build: 8 with AVX-512, else 4
 /// (docs/performance.md). The results do not depend on them; `icedem bench` reports them.
 struct SimdLanes {
-  int bonds;  ///< bonds per pack of the bond kernel
-  int water;  ///< particles per pack of the water pass
+  int bonds;        ///< bonds per pack of the bond kernel
+  int water;        ///< particles per pack of the water pass
+  int integration;  ///< particles per pack of the integration and the step's prediction
 };
 SimdLanes simdLanes();
 
