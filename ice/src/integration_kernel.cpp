@@ -83,30 +83,35 @@ struct Q4 {
 };
 
 /// The particles of a pack: i0 + l (a run of consecutive particles, whole vectors) or ids[l]
-/// (a list, lane by lane, the 8-lane gather of the bond kernel).
+/// (a list, lane by lane, the 8-lane gather of the bond kernel). The members are always inlined:
+/// out of line they have no AVX-512 target, so the 8-lane loads and stores they call could not
+/// be inlined into them, and GCC called those per field, passing three zmm registers through
+/// memory (docs/performance.md#the-step-s-particle-passes-in-packs-2026-12-24).
 template <int W>
 struct Run {
   using D = typename Lanes<W>::D;
   std::int64_t i0;
-  std::int64_t index(int l) const { return i0 + l; }
-  V3<D> vec(const Vec3* field) const { return loadRun<W>(field + i0); }
-  D scalar(const double* p) const {
+  [[gnu::always_inline]] std::int64_t index(int l) const { return i0 + l; }
+  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return loadRun<W>(field + i0); }
+  [[gnu::always_inline]] D scalar(const double* p) const {
     D v;
     std::memcpy(&v, p + i0, sizeof(D));
     return v;
   }
-  void store(Vec3* field, const V3<D>& v) const { storeRun<W>(field + i0, v); }
+  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
+    storeRun<W>(field + i0, v);
+  }
 };
 template <int W>
 struct List {
   using D = typename Lanes<W>::D;
   const std::uint32_t* ids;
-  std::int64_t index(int l) const { return ids[l]; }
-  V3<D> vec(const Vec3* field) const { return gather<W>(field, ids); }
-  D scalar(const double* p) const {
+  [[gnu::always_inline]] std::int64_t index(int l) const { return ids[l]; }
+  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return gather<W>(field, ids); }
+  [[gnu::always_inline]] D scalar(const double* p) const {
     return lanesOf<D>([&](int l) { return p[ids[l]]; }, std::make_index_sequence<W>());
   }
-  void store(Vec3* field, const V3<D>& v) const {
+  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
     for (int l = 0; l < W; ++l) field[ids[l]] = get(v, l);
   }
 };
