@@ -70,7 +70,7 @@ inline bool anyLane(I m) {
 /// (a list, lane by lane, the 8-lane gather of the bond kernel). The members are always inlined:
 /// out of line they have no AVX-512 target, so the 8-lane loads and stores they call could not
 /// be inlined into them, and GCC called those per field, passing three zmm registers through
-/// memory (docs/performance.md#the-step-s-particle-passes-in-packs-2026-12-24).
+/// memory (docs/performance.md#the-particle-passes-in-packs-2026-12-24).
 template <int W>
 struct Run {
   using D = typename Lanes<W>::D;
