@@ -30,10 +30,13 @@ void IceSolver::breakBonds(double time, std::vector<BondBreak>& breaks) {
   std::uint8_t* flagged = break_chunks_.data();
   const auto chunks = static_cast<std::int64_t>(break_chunks_.size());
   parallelFor(chunks, par(Phase::Fracture).perChunk(kBreakChunk), [&](std::int64_t c) {
-    std::uint8_t any = 0;
+    // over(b) without its branches (& and | of the comparisons: the same flags), so that the
+    // scan vectorises (docs/performance.md#the-particle-passes-in-packs-2026-12-24).
+    int any = 0;
     const std::int64_t end = std::min(count, (c + 1) * kBreakChunk);
-    for (std::int64_t b = c * kBreakChunk; b < end; ++b) any |= over(b);
-    flagged[c] = any;
+    for (std::int64_t b = c * kBreakChunk; b < end; ++b)
+      any |= (intact[b] != 0) & !((sigma[b] < st) & (tau[b] < ss));
+    flagged[c] = static_cast<std::uint8_t>(any);
   });
   for (std::int64_t c = 0; c < chunks; ++c) {
     if (!flagged[c]) continue;

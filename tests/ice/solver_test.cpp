@@ -255,6 +255,19 @@ TEST(Solver, CheckReportsNaNAndDeepOverlap) {
   auto c = s.check();
   EXPECT_FALSE(c.ok);
   EXPECT_EQ(c.particle, 1u);
+  // Infinite, not NaN: a position, then an angular velocity.
+  s.state().velocity[1].x() = 0.0;
+  ASSERT_TRUE(s.check().ok);
+  s.state().position[1].y() = std::numeric_limits<double>::infinity();
+  c = s.check();
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.particle, 1u);
+  EXPECT_NE(c.reason.find("NaN or infinite"), std::string::npos) << c.reason;
+  s.state().position[1].y() = 0.0;
+  s.state().angular_velocity[0].z() = -std::numeric_limits<double>::infinity();
+  c = s.check();
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.particle, 0u);
   IceSolver t(p, twoSpheres(p, 0.3, -0.2, 0.0));
   t.beginStep();
   t.computeContacts();
@@ -273,11 +286,14 @@ TEST(Solver, CheckReportsTheLowestNumberedOffenderOnAnyThreadCount) {
     s.beginStep();
     s.computeContacts();
     EXPECT_TRUE(s.check().ok) << threads;
-    // The second half of the particles goes to the second thread; a serial scan finds 1500.
-    s.state().velocity[s.particles().size() - 3].z() = std::nan("");
     s.setLastStep(1e-4);
     s.state().velocity[1500].x() = 1e4;  // 1 m per step, more than r/10
     auto c = s.check();
+    EXPECT_FALSE(c.ok);
+    EXPECT_EQ(c.particle, 1500u) << threads;
+    // The second half of the particles goes to the second thread; a serial scan finds 1500.
+    s.state().velocity[s.particles().size() - 3].z() = std::nan("");
+    c = s.check();
     EXPECT_FALSE(c.ok);
     EXPECT_EQ(c.particle, 1500u) << threads;
     EXPECT_NE(c.reason.find("kinetic energy runaway"), std::string::npos) << c.reason;
