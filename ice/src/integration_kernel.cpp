@@ -82,40 +82,6 @@ struct Q4 {
   D x, y, z, w;
 };
 
-/// The particles of a pack: i0 + l (a run of consecutive particles, whole vectors) or ids[l]
-/// (a list, lane by lane, the 8-lane gather of the bond kernel). The members are always inlined:
-/// out of line they have no AVX-512 target, so the 8-lane loads and stores they call could not
-/// be inlined into them, and GCC called those per field, passing three zmm registers through
-/// memory (docs/performance.md#the-particle-passes-in-packs-2026-12-24).
-template <int W>
-struct Run {
-  using D = typename Lanes<W>::D;
-  std::int64_t i0;
-  [[gnu::always_inline]] std::int64_t index(int l) const { return i0 + l; }
-  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return loadRun<W>(field + i0); }
-  [[gnu::always_inline]] D scalar(const double* p) const {
-    D v;
-    std::memcpy(&v, p + i0, sizeof(D));
-    return v;
-  }
-  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
-    storeRun<W>(field + i0, v);
-  }
-};
-template <int W>
-struct List {
-  using D = typename Lanes<W>::D;
-  const std::uint32_t* ids;
-  [[gnu::always_inline]] std::int64_t index(int l) const { return ids[l]; }
-  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return gather<W>(field, ids); }
-  [[gnu::always_inline]] D scalar(const double* p) const {
-    return lanesOf<D>([&](int l) { return p[ids[l]]; }, std::make_index_sequence<W>());
-  }
-  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
-    for (int l = 0; l < W; ++l) field[ids[l]] = get(v, l);
-  }
-};
-
 template <int W, class At>
 inline Q4<typename Lanes<W>::D> loadQuats(const Quat* q, const At& at) {
   using D = typename Lanes<W>::D;
@@ -198,9 +164,7 @@ template <int W, class At>
   // Eigen's SSE2 product (Geometry_SIMD.h), |qn|² as Eigen's packet sum (x² + z²) + (y² + w²).
   const V3<D> h = (zero + 0.5 * dt) * w;
   const I turn = ~fixed & (dot(h, h) > zero);
-  bool any = false;
-  for (int l = 0; l < W; ++l) any |= turn[l] != 0;
-  if (!any) return;
+  if (!anyLane<I, W>(turn)) return;
   const Q4<D> q = loadQuats<W>(a.orientation, at);
   const D one = zero + 1.0;
   Q4<D> qn{(one * q.x + h.y * q.z) - (h.z * q.y - h.x * q.w),
@@ -234,10 +198,7 @@ template <int W, class At>
   at.store(a.torque, V3<D>{zero, zero, zero});
   if (!a.have_list) return false;
   const V3<D> moved = at.vec(a.position) - at.vec(a.built_at);
-  const I far = dot(moved, moved) > a.limit2;
-  bool any = false;
-  for (int l = 0; l < W; ++l) any |= far[l] != 0;
-  return any;
+  return anyLane<I, W>(dot(moved, moved) > a.limit2);
 }
 
 #if defined(ICEDEM_SIMD_AVX512) && !defined(__AVX2__)
@@ -298,39 +259,20 @@ ICEDEM_AVX512 __attribute__((flatten)) bool predictListPacks8(const PredictionAr
 }
 #endif
 
-bool wide() {
-#if defined(ICEDEM_SIMD_AVX512)
-  static const bool runs = cpuRunsAvx512();
-  return runs;
-#else
-  return false;
-#endif
-}
-
-/// The packs of `lanes` lanes (0: the widest this CPU runs).
-int chooseLanes(int lanes) {
-  if (lanes == 0) return wide() ? 8 : 4;
-  if (lanes == 8 && !wide())
-    throw std::invalid_argument("integration packs: no 8 lanes on this CPU or build");
-  if (lanes != 4 && lanes != 8)
-    throw std::invalid_argument("integration packs: lanes must be 0, 4 or 8");
-  return lanes;
-}
-
 }  // namespace
 
 void integratePacks(const IntegrationArrays& a, std::int64_t begin, std::int64_t end, int lanes) {
 #if defined(ICEDEM_SIMD_AVX512)
-  if (chooseLanes(lanes) == 8) return integratePacks8(a, begin, end);
+  if (chooseLanes(lanes, "integration packs") == 8) return integratePacks8(a, begin, end);
 #else
-  chooseLanes(lanes);
+  chooseLanes(lanes, "integration packs");
 #endif
   integratePacks4(a, begin, end);
 }
 
 void integrateListPacks(const IntegrationArrays& a, const std::uint32_t* ids, std::int64_t count,
                         int lanes) {
-  const int w = chooseLanes(lanes);
+  const int w = chooseLanes(lanes, "integration packs");
   const std::int64_t packed = count / w * w;
 #if defined(ICEDEM_SIMD_AVX512)
   if (w == 8) integrateListPacks8(a, ids, packed);
@@ -340,21 +282,21 @@ void integrateListPacks(const IntegrationArrays& a, const std::uint32_t* ids, st
 }
 
 int widestIntegrationLanes() {
-  return wide() ? 8 : 4;
+  return widestLanes();
 }
 
 bool predictPacks(const PredictionArrays& a, std::int64_t begin, std::int64_t end, int lanes) {
 #if defined(ICEDEM_SIMD_AVX512)
-  if (chooseLanes(lanes) == 8) return predictPacks8(a, begin, end);
+  if (chooseLanes(lanes, "integration packs") == 8) return predictPacks8(a, begin, end);
 #else
-  chooseLanes(lanes);
+  chooseLanes(lanes, "integration packs");
 #endif
   return predictPacks4(a, begin, end);
 }
 
 bool predictListPacks(const PredictionArrays& a, const std::uint32_t* ids, std::int64_t count,
                       int lanes) {
-  const int w = chooseLanes(lanes);
+  const int w = chooseLanes(lanes, "integration packs");
   const std::int64_t packed = count / w * w;
   bool any = false;
 #if defined(ICEDEM_SIMD_AVX512)

@@ -1,4 +1,5 @@
-// Lane vectors for the SIMD kernels of ice/ (bond_kernel.cpp, water_kernel.cpp; internal).
+// Lane vectors for the SIMD kernels of ice/ (bond_kernel.cpp, water_kernel.cpp,
+// integration_kernel.cpp; internal), and the packs of particles they take.
 //
 // A lane vector holds W doubles, one per item (bond or particle) of a pack. Every operation on
 // it is the IEEE operation of each lane, in the order written, so a kernel built on these gives
@@ -12,6 +13,8 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -207,5 +210,73 @@ ICEDEM_AVX512 inline V3<D8> gather<8>(const Vec3* field, const std::uint32_t* at
           __builtin_shufflevector(lo01, lo23, 2, 3, 10, 11, 6, 7, 14, 15)};
 }
 #endif
+
+/// Any lane of m set.
+template <class I, int W>
+inline bool anyLane(I m) {
+  bool any = false;
+  for (int l = 0; l < W; ++l) any |= m[l] != 0;
+  return any;
+}
+
+/// The particles of a pack: i0 + l (a run of consecutive particles, whole vectors) or ids[l]
+/// (a list, lane by lane, the 8-lane gather of the bond kernel). The members are always inlined:
+/// out of line they have no AVX-512 target, so the 8-lane loads and stores they call could not
+/// be inlined into them, and GCC called those per field, passing three zmm registers through
+/// memory (docs/performance.md#the-particle-passes-in-packs-2026-12-24).
+template <int W>
+struct Run {
+  using D = typename Lanes<W>::D;
+  std::int64_t i0;
+  [[gnu::always_inline]] std::int64_t index(int l) const { return i0 + l; }
+  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return loadRun<W>(field + i0); }
+  [[gnu::always_inline]] D scalar(const double* p) const {
+    D v;
+    std::memcpy(&v, p + i0, sizeof(D));
+    return v;
+  }
+  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
+    storeRun<W>(field + i0, v);
+  }
+};
+template <int W>
+struct List {
+  using D = typename Lanes<W>::D;
+  const std::uint32_t* ids;
+  [[gnu::always_inline]] std::int64_t index(int l) const { return ids[l]; }
+  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return gather<W>(field, ids); }
+  [[gnu::always_inline]] D scalar(const double* p) const {
+    return lanesOf<D>([&](int l) { return p[ids[l]]; }, std::make_index_sequence<W>());
+  }
+  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
+    for (int l = 0; l < W; ++l) field[ids[l]] = get(v, l);
+  }
+};
+
+/// This CPU and build run the 8-lane (AVX-512) instances.
+inline bool runsEightLanes() {
+#if defined(ICEDEM_SIMD_AVX512)
+  static const bool runs = cpuRunsAvx512();
+  return runs;
+#else
+  return false;
+#endif
+}
+
+/// The widest packs this CPU and build run: 8 or 4.
+inline int widestLanes() {
+  return runsEightLanes() ? 8 : 4;
+}
+
+/// The lane count a kernel's `lanes` argument asks for (0: the widest); `who` names the kernel in
+/// the error for a count that is not 0, 4 or 8, or 8 where this CPU or build has no 8 lanes.
+inline int chooseLanes(int lanes, const char* who) {
+  if (lanes == 0) return widestLanes();
+  if (lanes == 8 && !runsEightLanes())
+    throw std::invalid_argument(std::string(who) + ": no 8-lane packs on this CPU or build");
+  if (lanes != 4 && lanes != 8)
+    throw std::invalid_argument(std::string(who) + ": lanes must be 0, 4 or 8");
+  return lanes;
+}
 
 }  // namespace icedem::ice::detail::lanes

@@ -58,48 +58,6 @@ namespace {
 
 using namespace lanes;
 
-/// Any lane of m set.
-template <class I, int W>
-inline bool anyLane(I m) {
-  bool any = false;
-  for (int l = 0; l < W; ++l) any |= m[l] != 0;
-  return any;
-}
-
-/// The particles of a pack: i0 + l (a run of consecutive particles, whole vectors) or ids[l]
-/// (a list, lane by lane, the 8-lane gather of the bond kernel). The members are always inlined:
-/// out of line they have no AVX-512 target, so the 8-lane loads and stores they call could not
-/// be inlined into them, and GCC called those per field, passing three zmm registers through
-/// memory (docs/performance.md#the-particle-passes-in-packs-2026-12-24).
-template <int W>
-struct Run {
-  using D = typename Lanes<W>::D;
-  std::int64_t i0;
-  [[gnu::always_inline]] std::int64_t index(int l) const { return i0 + l; }
-  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return loadRun<W>(field + i0); }
-  [[gnu::always_inline]] D scalar(const double* p) const {
-    D v;
-    std::memcpy(&v, p + i0, sizeof(D));
-    return v;
-  }
-  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
-    storeRun<W>(field + i0, v);
-  }
-};
-template <int W>
-struct List {
-  using D = typename Lanes<W>::D;
-  const std::uint32_t* ids;
-  [[gnu::always_inline]] std::int64_t index(int l) const { return ids[l]; }
-  [[gnu::always_inline]] V3<D> vec(const Vec3* field) const { return gather<W>(field, ids); }
-  [[gnu::always_inline]] D scalar(const double* p) const {
-    return lanesOf<D>([&](int l) { return p[ids[l]]; }, std::make_index_sequence<W>());
-  }
-  [[gnu::always_inline]] void store(Vec3* field, const V3<D>& v) const {
-    for (int l = 0; l < W; ++l) field[ids[l]] = get(v, l);
-  }
-};
-
 /// waterOne on the W particles of `at`; the particles with a front go to fronts. Returns
 /// their count.
 template <int W, class At>
@@ -224,39 +182,21 @@ ICEDEM_AVX512 __attribute__((flatten)) int waterListPacks8(const WaterArrays& a,
 using PacksFn = int (*)(const WaterArrays&, std::int64_t, std::int64_t, std::uint32_t*);
 using ListPacksFn = int (*)(const WaterArrays&, const std::uint32_t*, std::int64_t, std::uint32_t*);
 
-bool wide() {
-#if defined(ICEDEM_SIMD_AVX512)
-  static const bool runs = cpuRunsAvx512();
-  return runs;
-#else
-  return false;
-#endif
-}
-
-/// The packs of `lanes` lanes (0: the widest this CPU runs).
-int chooseLanes(int lanes) {
-  if (lanes == 0) return wide() ? 8 : 4;
-  if (lanes == 8 && !wide())
-    throw std::invalid_argument("waterPacks: no 8-lane packs on this CPU or build");
-  if (lanes != 4 && lanes != 8) throw std::invalid_argument("waterPacks: lanes must be 0, 4 or 8");
-  return lanes;
-}
-
 }  // namespace
 
 int waterPacks(const WaterArrays& a, std::int64_t begin, std::int64_t end, std::uint32_t* fronts,
                int lanes) {
 #if defined(ICEDEM_SIMD_AVX512)
-  if (chooseLanes(lanes) == 8) return waterPacks8(a, begin, end, fronts);
+  if (chooseLanes(lanes, "waterPacks") == 8) return waterPacks8(a, begin, end, fronts);
 #else
-  chooseLanes(lanes);
+  chooseLanes(lanes, "waterPacks");
 #endif
   return waterPacks4(a, begin, end, fronts);
 }
 
 int waterListPacks(const WaterArrays& a, const std::uint32_t* ids, std::int64_t count,
                    std::uint32_t* fronts, int lanes) {
-  const int w = chooseLanes(lanes);
+  const int w = chooseLanes(lanes, "waterPacks");
   const std::int64_t packed = count / w * w;
   int n = 0;
 #if defined(ICEDEM_SIMD_AVX512)
@@ -269,7 +209,7 @@ int waterListPacks(const WaterArrays& a, const std::uint32_t* ids, std::int64_t 
 }
 
 int widestWaterLanes() {
-  return wide() ? 8 : 4;
+  return widestLanes();
 }
 
 }  // namespace icedem::ice::detail

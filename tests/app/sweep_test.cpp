@@ -44,6 +44,13 @@ std::string tinyCase() {
   return text;
 }
 
+/// tinyCase() with half the travel under the sanitizers (a point takes ~20 s there).
+std::string shortTinyCase() {
+  std::string text = tinyCase();
+  if (testing::kSanitized) text.replace(text.find("travel = 1.2"), 12, "travel = 0.6");
+  return text;
+}
+
 std::string readText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
@@ -391,9 +398,7 @@ TEST(Sweep, WithoutThreadsTheSweepSplitsWhatTheThreadsZeroRuleGives) {
   // No --threads: the sweep splits the threads a run's `--threads 0` would use (OMP_NUM_THREADS
   // here; else the affinity mask's CPUs), not the machine's core count. 6 over -j 2: 3 each.
   ScratchDir dir;
-  std::string text = tinyCase();
-  if (testing::kSanitized) text.replace(text.find("travel = 1.2"), 12, "travel = 0.6");
-  const auto case_file = dir.write("tiny.toml", text);
+  const auto case_file = dir.write("tiny.toml", shortTinyCase());
   const auto out = dir / "sw";
   ASSERT_EQ(icedem({"sweep", case_file.string(), "--vary", "ship.speed=1.5,2", "-o", out.string(),
                     "-j", "2", "--no-plot"},
@@ -408,9 +413,7 @@ TEST(Sweep, WithoutThreadsTheSweepSplitsWhatTheThreadsZeroRuleGives) {
 
 TEST(Sweep, ResumeAfterSigtermRunsOnlyTheMissingPoints) {
   ScratchDir dir;
-  std::string text = tinyCase();
-  if (testing::kSanitized) text.replace(text.find("travel = 1.2"), 12, "travel = 0.6");
-  const auto case_file = dir.write("tiny.toml", text);
+  const auto case_file = dir.write("tiny.toml", shortTinyCase());
   const auto out = dir / "sw";
   const std::vector<std::string> args = {"sweep",     case_file.string(),
                                          "--vary",    "ice.thickness=0.5,0.6",
