@@ -86,10 +86,10 @@ template <int W, class At>
 inline Q4<typename Lanes<W>::D> loadQuats(const Quat* q, const At& at) {
   using D = typename Lanes<W>::D;
   const auto seq = std::make_index_sequence<W>();
-  const auto coeff = [&](int c) {
-    return lanesOf<D>([&](int l) { return q[at.index(l)].coeffs()[c]; }, seq);
-  };
-  return {coeff(0), coeff(1), coeff(2), coeff(3)};
+  return {lanesOf<D>([&](int l) { return q[at.index(l)].x(); }, seq),
+          lanesOf<D>([&](int l) { return q[at.index(l)].y(); }, seq),
+          lanesOf<D>([&](int l) { return q[at.index(l)].z(); }, seq),
+          lanesOf<D>([&](int l) { return q[at.index(l)].w(); }, seq)};
 }
 template <int W, class At>
 inline void storeQuats(Quat* q, const At& at, const Q4<typename Lanes<W>::D>& v) {
