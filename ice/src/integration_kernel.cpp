@@ -187,7 +187,7 @@ template <int W, class At>
   const D zero{};
   const D half_dt = zero + a.half_dt;
   const I fixed = flagged<W>(a.flags, at, kFixed);
-  const I held = ~fixed & flagged<W>(a.flags, at, kBoundary);
+  const I held = flagged<W>(a.flags, at, kBoundary);  // fixed wins in the selects below
   const V3<D> v = at.vec(a.velocity);
   const V3<D> w = at.vec(a.angular_velocity);
   const V3<D> vd = v + (at.scalar(a.inv_mass) * half_dt) * at.vec(a.force);

@@ -83,12 +83,6 @@ json resultJson(const fs::path& dir, const json& manifest) {
           {"manifest", (dir / "sweep.json").string()}};
 }
 
-/// The threads a sweep splits when --threads is not given: what `--threads 0` means for a run
-/// (OMP_NUM_THREADS, else the CPUs of this process's affinity mask: ice/parallel.hpp).
-int availableThreads() {
-  return ice::defaultThreads();
-}
-
 /// `--run-point DIR INDEX`: one point in the foreground (a Slurm array task). The exit
 /// code is the run's, so the scheduler sees failures.
 void runPoint(const SweepArgs& a, const GlobalOptions& g) {
@@ -115,7 +109,7 @@ void runPoint(const SweepArgs& a, const GlobalOptions& g) {
   int threads = g.threads;
   if (threads <= 0) {
     const char* env = std::getenv("SLURM_CPUS_PER_TASK");
-    threads = env ? std::max(1, std::atoi(env)) : availableThreads();
+    threads = env ? std::max(1, std::atoi(env)) : ice::defaultThreads();
   }
   const std::string status = runOnePoint(dir, manifest, static_cast<std::size_t>(index), threads);
   if (status == "failed") {
@@ -245,7 +239,7 @@ void emitSlurm(const SweepArgs& a, const GlobalOptions& g, const fs::path& dir,
 /// writes the table; throws (exit 1) when interrupted or when a point failed.
 void runHere(const SweepArgs& a, const GlobalOptions& g, const fs::path& dir, json& manifest,
              int jobs) {
-  const int threads = std::max(1, (g.threads > 0 ? g.threads : availableThreads()) / jobs);
+  const int threads = std::max(1, (g.threads > 0 ? g.threads : ice::defaultThreads()) / jobs);
   const SweepCounts c0 = countPoints(manifest);
   if (c0.pending > 0) {
     spdlog::info("sweep of {} points ({} to run), {} at a time with {} thread(s) each, in {}",
