@@ -6,14 +6,14 @@ a hexagonal lattice the size jitter's, which --jitter sets, since the seed alone
 change nothing; --jitter 0 leaves the case's jitter), and once more with solver.sleeping = true
 for each of --sleep-seeds (default seed 1; optionally more sleeping runs with other
 solver.wake_distance values), then compares the steady mean resistance and
-the broken-bond count of each sleeping run with the spread of the awake runs: harmless when
-inside [min, max] of the awake runs widened to +-3 % (resistance) and +-5 % (broken bonds)
-of their mean, whichever is wider (the issue's criterion).
+the broken-bond and floe counts of each sleeping run with the spread of the awake runs: harmless
+when inside [min, max] of the awake runs widened to +-3 % (resistance) and +-5 % (broken bonds,
+floes) of their mean, whichever is wider.
 
     /usr/bin/python3 scripts/sleep_compare.py [--icedem build/release/icedem]
         [--case assets/cases/demo.toml] [--out runs/sleep_compare] [--threads 1]
         [--jitter 0.05] [--sleep-seeds 1 2 3] [--wake-distance 2 --wake-distance 6]
-        [--collect-only]
+        [--no-default-wake] [--collect-only]
 
 Runs already complete in --out (summary.json present) are not run again; --collect-only only
 tabulates. Prints a Markdown table (docs/performance.md has the figures of one such run).
@@ -57,6 +57,7 @@ def load(out):
     return {
         "resistance": s["steady"]["mean_resistance"],
         "broken": s["fracture"]["broken_bonds"],
+        "floes": s["floes"]["count"],
         "awake": sleeping.get("mean_awake_fraction", 1.0),
         "cpu": cpu,
         "wall": s["wall_seconds"],
@@ -77,13 +78,18 @@ def main():
                     help="seeds that also get the sleeping runs (default: seed 1 only)")
     ap.add_argument("--wake-distance", type=float, action="append", default=[],
                     help="extra sleeping runs with this solver.wake_distance (m)")
+    ap.add_argument("--no-default-wake", action="store_true",
+                    help="leave out the sleeping runs with the derived wake distance (where it "
+                         "covers the field they repeat the awake runs: summary.json "
+                         "sleeping.field_outside_wake_region [0, 0])")
     ap.add_argument("--collect-only", action="store_true")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     base = [f"ice.size_jitter={a.jitter}"] if a.jitter > 0 else []
     runs = [(f"awake_s{s}", base + [f"ice.seed={s}"]) for s in a.seeds]
     for seed in a.sleep_seeds:
-        runs.append((f"sleep_s{seed}", base + [f"ice.seed={seed}", "solver.sleeping=true"]))
+        if not a.no_default_wake:
+            runs.append((f"sleep_s{seed}", base + [f"ice.seed={seed}", "solver.sleeping=true"]))
         for wd in a.wake_distance:
             runs.append((f"sleep_s{seed}_wd{wd:g}", base + [f"ice.seed={seed}", "solver.sleeping=true",
                                                           f"solver.wake_distance={wd}"]))
@@ -106,10 +112,11 @@ def main():
 
     r_lo, r_hi, r_mean = band("resistance", 0.03)
     b_lo, b_hi, b_mean = band("broken", 0.05)
+    f_lo, f_hi, f_mean = band("floes", 0.05)
     cpu_awake = sum(r["cpu"] for r in awake) / len(awake)
-    print("| run | steady mean resistance (N) | broken bonds | mean awake fraction | CPU s | "
+    print("| run | steady mean resistance (N) | broken bonds | floes | mean awake fraction | CPU s | "
           "verdict |")
-    print("|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|")
     for name, _ in runs:
         if name not in results:
             continue
@@ -118,15 +125,18 @@ def main():
         if name.startswith("sleep"):
             ok_r = r_lo <= r["resistance"] <= r_hi
             ok_b = b_lo <= r["broken"] <= b_hi
-            verdict = ("harmless" if ok_r and ok_b else
+            ok_f = f_lo <= r["floes"] <= f_hi
+            verdict = ("harmless" if ok_r and ok_b and ok_f else
                        "OUTSIDE: " + ", ".join(k for k, ok in (("resistance", ok_r),
-                                                                 ("broken bonds", ok_b)) if not ok))
+                                                                 ("broken bonds", ok_b),
+                                                                 ("floes", ok_f)) if not ok))
             if cpu_awake == cpu_awake and r["cpu"] == r["cpu"]:
                 verdict += f"; CPU speed-up {cpu_awake / r['cpu']:.2f}x"
-        print(f"| {name} | {r['resistance']:.0f} | {r['broken']} | {r['awake']:.3f} | "
+        print(f"| {name} | {r['resistance']:.0f} | {r['broken']} | {r['floes']} | {r['awake']:.3f} | "
               f"{r['cpu']:.1f} | {verdict} |")
     print(f"\nawake band: resistance [{r_lo:.0f}, {r_hi:.0f}] N (mean {r_mean:.0f}), "
-          f"broken bonds [{b_lo:.0f}, {b_hi:.0f}] (mean {b_mean:.0f})")
+          f"broken bonds [{b_lo:.0f}, {b_hi:.0f}] (mean {b_mean:.0f}), "
+          f"floes [{f_lo:.1f}, {f_hi:.1f}] (mean {f_mean:.1f})")
 
 
 if __name__ == "__main__":
