@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -161,6 +162,17 @@ ice::Aabb worldBox(const Vector3d& lo, const Vector3d& hi, const ship::Pose& pos
 
 }  // namespace
 
+double fieldShareOutsideWakeRegion(double length, double width, const ice::Aabb& hull,
+                                   double wake_distance) {
+  const auto overlap = [](double lo, double hi, double a, double b) {
+    return std::max(0.0, std::min(hi, b) - std::max(lo, a));
+  };
+  const double d = wake_distance;
+  const double inside = overlap(0.0, length, hull.lo.x() - d, hull.hi.x() + d) *
+                        overlap(-0.5 * width, 0.5 * width, hull.lo.y() - d, hull.hi.y() + d);
+  return std::clamp(1.0 - inside / (length * width), 0.0, 1.0);
+}
+
 CaseTimeStep caseTimeStep(const CaseConfig& c, const ice::IceSolver& ice) {
   // Time step [4], [5]: the stiffest spring in play, including the hull contact.
   const auto limit = ice.stableTimeStep(c.time.step_fraction);
@@ -224,6 +236,9 @@ struct Simulation::Impl {
   long steps = 0;
   double start_x = 0.0;      ///< x of the hull reference point at t = 0
   double travel_goal = 0.0;  ///< m of ship travel to run
+  /// solver.sleeping: the field's share outside the wake region (fieldShareOutsideWakeRegion) at
+  /// the start, at the end of the travel, and its mean over the travel.
+  std::array<double, 3> sleepable_share{1.0, 1.0, 1.0};
 
   Vector3d hull_lo = Vector3d::Zero(), hull_hi = Vector3d::Zero();  ///< body-frame AABB, m
 
@@ -330,6 +345,35 @@ struct Simulation::Impl {
     travel_goal = c.ship.travel.value_or(defaultTravel(
         c.ship.start_gap, c.ice.length,
         std::find(held.begin(), held.end(), ice::Edge::Far) != held.end(), boundary_width));
+    if (c.solver.sleeping) {
+      // What the wake region leaves to sleep along a straight transit in x: at the start, at
+      // the end, and the mean over the travel (the midpoints of kSamples equal pieces).
+      const ice::Aabb start = worldBox(hull_lo, hull_hi, motion->pose());
+      const double d = ice.sleepParams().wake_distance;
+      const auto share = [&](double travel) {
+        ice::Aabb box = start;
+        box.lo.x() += travel;
+        box.hi.x() += travel;
+        return fieldShareOutsideWakeRegion(c.ice.length, c.ice.width, box, d);
+      };
+      constexpr int kSamples = 256;
+      double sum = 0.0;
+      for (int k = 0; k < kSamples; ++k) sum += share((k + 0.5) / kSamples * travel_goal);
+      sleepable_share = {share(0.0), share(travel_goal), sum / kSamples};
+      if (std::max(sleepable_share[0], sleepable_share[1]) == 0.0) {
+        spdlog::warn(
+            "sleeping ice: the wake region (the hull's box grown by {:.3g} m) covers the whole "
+            "{:.3g} m x {:.3g} m field from the start to the end of the travel, so nothing can "
+            "fall asleep and the run costs what it costs with solver.sleeping = false "
+            "(docs/model.md#sleeping-ice)",
+            d, c.ice.length, c.ice.width);
+      } else {
+        spdlog::info(
+            "sleeping ice: {:.0f} % of the field lies outside the wake region at the start, {:.0f} "
+            "% at the end of the travel, {:.0f} % on average over it (the most that can sleep)",
+            100.0 * sleepable_share[0], 100.0 * sleepable_share[1], 100.0 * sleepable_share[2]);
+      }
+    }
     breaks.reserve(1 << 16);
     next_load = c.output.load_interval;
     next_snapshot = c.output.snapshot_interval;
@@ -887,7 +931,11 @@ nlohmann::json Simulation::Impl::summary(bool complete, double wall) const {
                        {"mean_awake_fraction", ice.meanAwakeFraction()},
                        {"sleep_speed", on ? json(sp.speed) : json(nullptr)},
                        {"sleep_time", on ? json(sp.quiet_time) : json(nullptr)},
-                       {"wake_distance", on ? json(sp.wake_distance) : json(nullptr)}};
+                       {"wake_distance", on ? json(sp.wake_distance) : json(nullptr)},
+                       {"field_outside_wake_region", on ? json{{"start", sleepable_share[0]},
+                                                               {"end", sleepable_share[1]},
+                                                               {"travel_mean", sleepable_share[2]}}
+                                                        : json(nullptr)}};
     out["sleeping"].update(sleepCountsJson(ice.sleepState()));
   }
 

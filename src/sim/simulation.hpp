@@ -21,6 +21,7 @@
 
 namespace icedem::ice {
 class IceSolver;
+struct Aabb;
 }
 
 namespace icedem::app {
@@ -60,6 +61,13 @@ struct CaseTimeStep {
 };
 /// Throws InputError when time.step is above the limit without time.allow_unstable.
 CaseTimeStep caseTimeStep(const CaseConfig& config, const ice::IceSolver& ice);
+
+/// The share of the ice field [0, L] × [−B/2, B/2] (plan view) that lies outside the wake region
+/// of sleeping ice, the hull's world box `hull` grown by `wake_distance` in x and y
+/// (docs/model.md#sleeping-ice): the most of the field that can sleep with the hull there.
+/// 0 when the region covers the field, 1 when it misses it.
+double fieldShareOutsideWakeRegion(double length, double width, const ice::Aabb& hull,
+                                   double wake_distance);
 
 struct RunOutcome {
   bool complete = false;   ///< false: stopped early (signal) — summary marked incomplete

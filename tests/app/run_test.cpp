@@ -13,6 +13,8 @@
 #include <thread>
 
 #include "cli/cli.hpp"
+#include "icedem/ice/solver.hpp"
+#include "sim/simulation.hpp"
 #include "test_util.hpp"
 #include "version.hpp"
 
@@ -78,6 +80,7 @@ TEST(Run, OutputContract) {
   for (const char* k : {"edges", "counts", "areas"}) {
     EXPECT_TRUE(s["floes"]["sizes_histogram"].contains(k)) << k;
   }
+  EXPECT_TRUE(s["sleeping"]["field_outside_wake_region"].is_null());  // sleeping off
   {
     // The histogram accounts for every broken floe and all of their area.
     const auto& h = s["floes"]["sizes_histogram"];
@@ -204,6 +207,58 @@ TEST(Run, ShipWiderThanTheIceRunsWhenBothSideEdgesAreFree) {
   EXPECT_GT(s["hull"]["beam_waterline"].get<double>(), 1.5);
   EXPECT_TRUE(s["complete"].get<bool>());
   EXPECT_GT(s["particles"].get<int>(), 0);
+}
+
+// The plan-view share of the field [0, L] x [-B/2, B/2] outside the hull's box grown by d, by
+// hand: the mid-size case's 75 m x 40 m field and its 43.9 m x 6.75 m hull box.
+TEST(Run, FieldShareOutsideTheWakeRegionIsThePlanAreaLeftOver) {
+  ice::Aabb hull;
+  hull.lo = {-44.4, -3.375, -2.25};
+  hull.hi = {-0.5, 3.375, 3.0};
+  // d = 31.6 m: x in [0, 31.1] of 75 m, the whole 40 m width.
+  EXPECT_NEAR(fieldShareOutsideWakeRegion(75.0, 40.0, hull, 31.6), 1.0 - 31.1 / 75.0, 1e-12);
+  // d = 1 m: x in [0, 0.5], y in [-4.375, 4.375].
+  EXPECT_NEAR(fieldShareOutsideWakeRegion(75.0, 40.0, hull, 1.0), 1.0 - 0.5 * 8.75 / 3000.0, 1e-12);
+  // d = 0: the box ends before the ice edge.
+  EXPECT_EQ(fieldShareOutsideWakeRegion(75.0, 40.0, hull, 0.0), 1.0);
+  // The stem 74.3 m on: [29.9 - 31.6, 73.8 + 31.6] covers the 75 m.
+  hull.lo.x() += 74.3;
+  hull.hi.x() += 74.3;
+  EXPECT_EQ(fieldShareOutsideWakeRegion(75.0, 40.0, hull, 31.6), 0.0);
+  // d = 6.625 m: y in [-10, 10], x in [23.275, 75].
+  EXPECT_NEAR(fieldShareOutsideWakeRegion(75.0, 40.0, hull, 6.625), 1.0 - 51.725 * 20.0 / 3000.0,
+              1e-12);
+}
+
+// summary.json sleeping.field_outside_wake_region: the share at the start, at the end of the
+// travel and its mean over it; all 0 (and a warning) when the region covers a small field
+// throughout, as the derived wake distance (π l, tens of metres for 0.6 m ice) does on the tiny
+// case and on the demo.
+TEST(Run, SummaryReportsTheFieldShareTheWakeRegionLeavesToSleep) {
+  ScratchDir dir;
+  const auto case_file = dir.write("tiny.toml", tinyCase());
+  const auto covered = dir / "covered";
+  ASSERT_EQ(run({"run", case_file.string(), "-o", covered.string(), "--quiet", "--set",
+                 "solver.sleeping=true", "--set", "ship.travel=0.3"}),
+            0);
+  const auto a = readJson(covered / "summary.json")["sleeping"]["field_outside_wake_region"];
+  EXPECT_EQ(a["start"].get<double>(), 0.0);
+  EXPECT_EQ(a["end"].get<double>(), 0.0);
+  EXPECT_EQ(a["travel_mean"].get<double>(), 0.0);
+  // 0.5 m: the hull's box (2.06 m beam) grown to about 3 m of the 5 m width, and reaching less
+  // than a metre into the 8 m field. Along the travel the share falls linearly (the box's end
+  // moves into the field, its width stays), so its mean is the mean of the two ends.
+  const auto small = dir / "small";
+  ASSERT_EQ(run({"run", case_file.string(), "-o", small.string(), "--quiet", "--set",
+                 "solver.sleeping=true", "--set", "solver.wake_distance=0.5", "--set",
+                 "ship.travel=0.3"}),
+            0);
+  const auto b = readJson(small / "summary.json")["sleeping"]["field_outside_wake_region"];
+  const double start = b["start"].get<double>(), end = b["end"].get<double>();
+  EXPECT_LT(start, 1.0);
+  EXPECT_GT(start, end);  // the hull 0.3 m further in
+  EXPECT_GT(end, 0.5);
+  EXPECT_NEAR(b["travel_mean"].get<double>(), 0.5 * (start + end), 1e-12);
 }
 
 TEST(Run, DivergenceStopsWithExitThreeAndKeepsResults) {
