@@ -22,7 +22,7 @@
 namespace icedem::ice {
 class IceSolver;
 struct Aabb;
-}
+}  // namespace icedem::ice
 
 namespace icedem::app {
 
